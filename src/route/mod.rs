@@ -10,6 +10,7 @@ pub mod cache;
 pub mod condition;
 pub mod execute;
 pub mod expand;
+pub mod sweep;
 
 use crate::config::{self, BearingSpec, Loaded, RouteSpec, TrackSpec, VehicleSpec};
 use crate::error::{Error, InputError};
