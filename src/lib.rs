@@ -9,6 +9,7 @@ pub mod error;
 pub mod excitation;
 pub mod fatigue;
 pub mod life;
+pub mod plan;
 pub mod report;
 pub mod report_io;
 pub mod route;

@@ -7,6 +7,7 @@ mod components;
 mod exceedance;
 mod irregularity;
 mod life;
+mod plan;
 mod psd;
 mod rainflow;
 mod run;
@@ -63,6 +64,9 @@ pub enum Command {
     /// Route assessment: run a route profile through the coupled dynamics and write the life
     /// report (report.json, report.md, report.html, tables) of all eight axle-box bearings.
     Run(run::RunArgs),
+    /// Maintenance planning: sweep the wheel reprofiling interval, check every interval against
+    /// the rules and recommend the longest one that passes (plan.json, plan.md, plan.html).
+    Plan(plan::PlanArgs),
 }
 
 /// Process exit status: 0 ok, 1 a rule failed, 2 bad input or error.
@@ -94,6 +98,7 @@ pub fn main() -> ExitCode {
         Command::Psd(a) => psd::run(a),
         Command::Spectra(a) => spectra::run(a),
         Command::Run(a) => run::run(a),
+        Command::Plan(a) => plan::run(a),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -43,10 +43,28 @@ pub struct RunArgs {
 }
 
 /// Progress line on stderr (only when stderr is a terminal): % of simulated time and ETA.
-struct Bar {
+pub(crate) struct Bar {
     show: bool,
     start: Instant,
     last: Mutex<f64>,
+}
+
+impl Bar {
+    /// A bar that draws only when stderr is a terminal.
+    pub(crate) fn on_stderr() -> Self {
+        Bar {
+            show: std::io::stderr().is_terminal(),
+            start: Instant::now(),
+            last: Mutex::new(-1.0),
+        }
+    }
+
+    /// End the progress line.
+    pub(crate) fn finish(&self) {
+        if self.show {
+            eprintln!();
+        }
+    }
 }
 
 impl Progress for Bar {
@@ -73,6 +91,15 @@ impl Progress for Bar {
     }
 }
 
+/// `--threads` or the available cores.
+pub(crate) fn threads_or_cores(threads: Option<usize>) -> usize {
+    threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    })
+}
+
 pub fn run(a: RunArgs) -> crate::Result<u8> {
     let start = Instant::now();
     if let Some(t) = a.threads {
@@ -92,11 +119,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(&name));
-    let threads = a.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
+    let threads = threads_or_cores(a.threads);
     if a.dry_run {
         for (c, id) in exp.conditions.iter().zip(&exp.ids) {
             println!(
@@ -115,15 +138,9 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
     } else {
         Some(Cache::open(&a.cache_dir)?)
     };
-    let bar = Bar {
-        show: std::io::stderr().is_terminal(),
-        start: Instant::now(),
-        last: Mutex::new(-1.0),
-    };
+    let bar = Bar::on_stderr();
     let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)?;
-    if bar.show {
-        eprintln!();
-    }
+    bar.finish();
     let report = route::aggregate::aggregate(
         &inputs,
         &exp,

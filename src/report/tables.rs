@@ -23,15 +23,15 @@ pub struct Table {
 }
 
 impl Table {
-    fn f(mut self, name: &str, v: Vec<f64>) -> Self {
+    pub fn f(mut self, name: &str, v: Vec<f64>) -> Self {
         self.columns.push((name.into(), Col::F64(v)));
         self
     }
-    fn u(mut self, name: &str, v: Vec<u64>) -> Self {
+    pub fn u(mut self, name: &str, v: Vec<u64>) -> Self {
         self.columns.push((name.into(), Col::U64(v)));
         self
     }
-    fn s(mut self, name: &str, v: Vec<String>) -> Self {
+    pub fn s(mut self, name: &str, v: Vec<String>) -> Self {
         self.columns.push((name.into(), Col::Str(v)));
         self
     }

@@ -6,7 +6,9 @@ use crate::report::{BearingReport, ExceedancePoint, Report, RowReport};
 use serde::Serialize;
 
 /// Result of one rule at one scope.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
     Pass,

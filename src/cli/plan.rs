@@ -1,0 +1,212 @@
+//! `axlelife plan ROUTE --rules FILE [--intervals-km 50000..300000:25000] [--out DIR]`:
+//! maintenance-interval planning (issue 9). Checks everything first (exit 2 before any
+//! simulation), simulates the distinct conditions of the whole sweep once (through the cache),
+//! then per interval aggregates the route report exactly as `run` does and evaluates the rules.
+//! Exit 0 when some interval passes every error-severity rule, 1 when none does, 2 on errors.
+
+use super::run::{threads_or_cores, Bar};
+use crate::config::Validator;
+use crate::plan::{self, Plan, PLAN_KIND, PLAN_SCHEMA_VERSION};
+use crate::route::cache::Cache;
+use crate::route::execute::execute;
+use crate::route::{self, sweep};
+use clap::Args;
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// Route profile (built-in route name or path).
+    pub route: String,
+    /// Acceptance rules (path or built-in name); the recommendation is the longest interval at
+    /// which every error-severity rule passes.
+    #[arg(long)]
+    pub rules: String,
+    /// Reprofiling intervals, km: START..END:STEP or a comma-separated list.
+    #[arg(long, default_value = "50000..300000:25000")]
+    pub intervals_km: String,
+    /// Output directory (default `reports/<route-name>-plan`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Cache directory of simulated conditions (shared with `run`; a populated store works too).
+    #[arg(long, default_value = ".axlelife-cache")]
+    pub cache_dir: PathBuf,
+    /// Simulate every condition again (the cache is neither read nor written).
+    #[arg(long)]
+    pub no_cache: bool,
+    /// Worker threads (default: available cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Also write each interval's full route report into `<out>/intervals/<km>/`.
+    #[arg(long)]
+    pub interval_reports: bool,
+    /// Print the sweep (intervals, distinct conditions) and stop (no simulation).
+    #[arg(long)]
+    pub dry_run: bool,
+}
+
+/// How the cycle average is integrated (plan.json `quadrature`).
+const QUADRATURE: &str = "cycle-averaged damage rate (1/I)∫₀ᴵ d(m) dm by the trapezoid rule on \
+    the route's common polygon-mileage grid k·g (independent of the interval I, so every interval \
+    reuses the same simulated states), with the last partial panel closed by linear interpolation \
+    between the grid nodes around I; error −(I g²/12)·d̄'' per cycle; against a grid of g/8 on a \
+    strongly convex stand-in damage rate (66× between turned and 80 µm wheels) 0.5–4.0 % \
+    (route::expand tests), the simulated rates vary far less over the cycle";
+
+pub fn run(a: PlanArgs) -> crate::Result<u8> {
+    let start = Instant::now();
+    if let Some(t) = a.threads {
+        let mut v = Validator::for_cli();
+        v.at_least("--threads", t as i64, 1);
+        v.finish()?;
+    }
+    let rules = crate::rules::load(&a.rules)?;
+    let intervals = sweep::parse_intervals(&a.intervals_km, "--intervals-km")?;
+    let inputs = route::load(&a.route)?;
+    let sw = sweep::expand_sweep(&inputs, &intervals)?;
+    let name = inputs.route.value.name.clone();
+    if a.dry_run {
+        for p in &sw.points {
+            println!(
+                "{:.0} km: {} conditions, polygon states at {:?} km",
+                p.interval_km,
+                p.expansion.conditions.len(),
+                p.expansion
+                    .nodes
+                    .iter()
+                    .map(|n| n.mileage_km)
+                    .collect::<Vec<_>>()
+            );
+        }
+        println!(
+            "{} intervals, {} distinct conditions",
+            sw.points.len(),
+            sw.conditions.len()
+        );
+        return Ok(super::EXIT_OK);
+    }
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("reports").join(format!("{name}-plan")));
+    let threads = threads_or_cores(a.threads);
+    let cache = if a.no_cache {
+        None
+    } else {
+        Some(Cache::open(&a.cache_dir)?)
+    };
+    let bar = Bar::on_stderr();
+    let (results, stats) = execute(&sw.conditions, &sw.ids, cache.as_ref(), threads, &bar)?;
+    bar.finish();
+    let by_id: std::collections::HashMap<&str, &route::condition::ConditionResult> = sw
+        .ids
+        .iter()
+        .map(|s| s.as_str())
+        .zip(results.iter())
+        .collect();
+    let (rel_pct, rel_source) =
+        plan::replacement_reliability(&rules, inputs.route.value.reliability_pct);
+    let mut rows = Vec::with_capacity(sw.points.len());
+    let mut seeds = BTreeSet::new();
+    for p in &sw.points {
+        let res: Vec<_> = p
+            .expansion
+            .ids
+            .iter()
+            .map(|id| (*by_id[id.as_str()]).clone())
+            .collect();
+        let report = route::aggregate::aggregate(
+            &p.inputs,
+            &p.expansion,
+            &res,
+            &stats,
+            threads,
+            start.elapsed().as_secs_f64(),
+        )?;
+        seeds.extend(report.seeds.iter().copied());
+        let outcome = crate::rules::evaluate(&rules, &report)?;
+        if a.interval_reports {
+            crate::report::write_all(
+                &report,
+                &out.join("intervals").join(format!("{:.0}", p.interval_km)),
+            )?;
+        }
+        rows.push(plan::interval_result(
+            &report,
+            &rules,
+            &outcome,
+            &p.expansion.nodes,
+            rel_pct,
+        )?);
+    }
+    let (recommended, recommendation, limiting) = plan::recommend(&rows);
+    let plan = Plan {
+        schema_version: PLAN_SCHEMA_VERSION,
+        kind: PLAN_KIND.into(),
+        tool: crate::report::ToolInfo {
+            name: "axlelife".into(),
+            version: route::TOOL_VERSION.into(),
+        },
+        route: name.clone(),
+        input_digest: inputs.input_digest.clone(),
+        rules_name: rules.name.clone(),
+        rules_file: rules.origin.display().to_string(),
+        intervals_km: intervals.clone(),
+        polygon_grid_km: inputs.route.value.wheels.polygon_grid_km,
+        quadrature: QUADRATURE.into(),
+        replacement_reliability_pct: rel_pct,
+        replacement_reliability_source: rel_source,
+        recommended_interval_km: recommended,
+        recommendation,
+        limiting_rules: limiting,
+        intervals: rows,
+        conditions: sw.conditions.len(),
+        seeds: seeds.into_iter().collect(),
+        timing: crate::report::Timing {
+            wall_time_s: start.elapsed().as_secs_f64(),
+            conditions_simulated: stats.simulated,
+            conditions_from_cache: stats.from_cache,
+            simulated_s: stats.simulated_s,
+            threads,
+            corrupt_cache_entries: stats.corrupt.clone(),
+        },
+    };
+    plan::render::write_all(&plan, &out)?;
+    println!(
+        "{name}: {} intervals, {} distinct conditions ({} simulated, {} from the cache) in {:.1} s",
+        plan.intervals.len(),
+        plan.conditions,
+        stats.simulated,
+        stats.from_cache,
+        start.elapsed().as_secs_f64()
+    );
+    println!(
+        "{:>12} {:>6} {:>14} {:>12} {:>16}  failed error rules",
+        "interval km", "passes", "worst bearing", "L10 km", "replacement km"
+    );
+    for r in &plan.intervals {
+        println!(
+            "{:>12.0} {:>6} {:>14} {:>12.3e} {:>16.3e}  {}",
+            r.interval_km,
+            if r.passes { "yes" } else { "NO" },
+            r.worst_bearing,
+            r.worst_l10_km,
+            r.replacement_km,
+            r.failed_rules.join(", ")
+        );
+    }
+    match plan.recommended_interval_km {
+        Some(_) => println!("recommended interval: {}", plan.recommendation),
+        None => println!("no recommendation: {}", plan.recommendation),
+    }
+    println!(
+        "wrote {}/plan.json, plan.md, plan.html, plan.csv, plan.parquet",
+        out.display()
+    );
+    Ok(if plan.recommended_interval_km.is_some() {
+        super::EXIT_OK
+    } else {
+        super::EXIT_RULE_FAILED
+    })
+}

@@ -1,0 +1,338 @@
+//! Maintenance-interval planning (`axlelife plan`, issue 9): the route assessed at every wheel
+//! reprofiling interval of a sweep, each interval's report checked against the rules, and the
+//! longest interval at which every error-severity rule passes recommended.
+//!
+//! The sweep ([`crate::route::sweep`]) expands the route once per interval on the common polygon
+//! grid, so the intervals share their simulated conditions (and the cache). Per interval the
+//! route report is aggregated exactly as `axlelife run` does it and the rules are evaluated with
+//! [`crate::rules::evaluate`], so `plan` and `run --rules` can never disagree about one interval.
+//!
+//! `plan.json` (this module's [`Plan`]) is a contract with users' scripts: fields are added, not
+//! renamed; `schema_version` is bumped otherwise. Run-dependent fields live under `timing`.
+
+pub mod render;
+
+use crate::error::Error;
+use crate::report::Report;
+use crate::route::expand::PolygonNode;
+use crate::rules::{Outcome, RuleSet, Severity, Verdict};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// Version of `plan.json` this build writes.
+pub const PLAN_SCHEMA_VERSION: u32 = 1;
+/// Value of `plan.json`'s `kind` (so that a conditions list or a report is refused clearly).
+pub const PLAN_KIND: &str = "axlelife-maintenance-plan";
+
+/// `plan.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Plan {
+    pub schema_version: u32,
+    pub kind: String,
+    pub tool: crate::report::ToolInfo,
+    pub route: String,
+    /// SHA-256 over every input file of the route and the tool version (as report.json).
+    pub input_digest: String,
+    pub rules_name: String,
+    pub rules_file: String,
+    /// Reprofiling intervals of the sweep, km, ascending.
+    pub intervals_km: Vec<f64>,
+    /// Common polygon-mileage grid of the quadrature, km.
+    pub polygon_grid_km: f64,
+    /// How the cycle average is integrated and its error (text for the reader).
+    pub quadrature: String,
+    /// Reliability of `replacement_km`, %: the highest `reliability_pct` of the rule file's
+    /// `lnm_km` rules, else the route's `reliability_pct`.
+    pub replacement_reliability_pct: f64,
+    /// Where `replacement_reliability_pct` came from.
+    pub replacement_reliability_source: String,
+    /// Longest interval at which every error-severity rule passes; absent when none passes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recommended_interval_km: Option<f64>,
+    /// Why this interval (or none) is recommended, in words.
+    pub recommendation: String,
+    /// Error-severity rules that fail at the next longer interval of the sweep (what limits the
+    /// recommendation); empty when the recommendation is the sweep's longest interval.
+    pub limiting_rules: Vec<String>,
+    pub intervals: Vec<IntervalResult>,
+    /// Distinct conditions simulated or read for the whole sweep.
+    pub conditions: usize,
+    /// Every seed used, ascending.
+    pub seeds: Vec<u64>,
+    /// Run-dependent fields, not covered by byte identity.
+    pub timing: crate::report::Timing,
+}
+
+/// One reprofiling interval.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct IntervalResult {
+    pub interval_km: f64,
+    /// Every error-severity rule passes.
+    pub passes: bool,
+    pub worst_bearing: String,
+    /// Smallest L10 of the eight bearings (raceway method), km and years.
+    pub worst_l10_km: f64,
+    pub worst_l10_years: f64,
+    /// Smallest ISO 281 P_eq rating life of the eight bearings, km.
+    pub worst_l10_iso281_km: f64,
+    /// Bearing replacement / inspection point: the smallest L_nm of the eight bearings at
+    /// `replacement_reliability_pct`, km and years, and the bearing it belongs to.
+    pub replacement_km: f64,
+    pub replacement_years: f64,
+    pub replacement_bearing: String,
+    /// Largest damage (fraction of L10) per reprofiling cycle of the eight bearings.
+    pub worst_damage_per_reprofiling_cycle: f64,
+    /// Polygon states of the reprofiling cycle (growth law) and their quadrature weights.
+    pub polygon_states: Vec<PolygonState>,
+    /// Conditions this interval uses.
+    pub conditions: usize,
+    /// Every bearing's lives at this interval.
+    pub bearings: Vec<BearingLife>,
+    /// Every rule's verdict and smallest margin at this interval (rule order).
+    pub rules: Vec<RuleResult>,
+    pub failed_rules: Vec<String>,
+    pub warning_rules: Vec<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonState {
+    /// Mileage since reprofiling, km.
+    pub mileage_km: f64,
+    /// Weight in the cycle average (the weights of an interval sum to 1).
+    pub weight: f64,
+    /// Amplitude of each polygon harmonic at this mileage, mm (the route's order).
+    pub amplitudes_mm: Vec<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BearingLife {
+    pub id: String,
+    pub l10_km: f64,
+    pub lnm_km: f64,
+    pub damage_per_reprofiling_cycle: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RuleResult {
+    pub rule_id: String,
+    pub metric: String,
+    pub severity: Severity,
+    /// Worst verdict over the rule's scopes: fail (or warning) if any scope misses the limit.
+    pub verdict: Verdict,
+    /// Smallest margin over the rule's scopes, % (positive passes); absent when the limit is 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub margin_pct: Option<f64>,
+    /// The scope target with the smallest margin, its value and the limit.
+    pub target: String,
+    pub value: f64,
+    pub limit: f64,
+}
+
+/// The reliability of the replacement point for a rule set (see [`Plan`]).
+pub fn replacement_reliability(rules: &RuleSet, route_reliability_pct: f64) -> (f64, String) {
+    let best = rules
+        .rules
+        .iter()
+        .filter_map(|r| match r.metric {
+            crate::rules::Metric::LnmKm {
+                reliability_pct: Some(p),
+            } => Some((p, r.id.clone())),
+            _ => None,
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    match best {
+        Some((p, id)) => (p, format!("rule {id} (lnm_km)")),
+        None => (
+            route_reliability_pct,
+            "the route's reliability_pct (the rule file has no lnm_km rule with reliability_pct)"
+                .into(),
+        ),
+    }
+}
+
+/// Summarise one rule's checks (all scopes) into its worst verdict and smallest margin.
+fn rule_results(rules: &RuleSet, outcome: &Outcome) -> Vec<RuleResult> {
+    rules
+        .rules
+        .iter()
+        .filter_map(|rule| {
+            let checks: Vec<_> = outcome
+                .checks
+                .iter()
+                .filter(|c| c.rule_id == rule.id)
+                .collect();
+            let rank = |v: Verdict| match v {
+                Verdict::Pass => 0,
+                Verdict::Warn => 1,
+                Verdict::Fail => 2,
+            };
+            // The check with the worst verdict, then the smallest margin (value order when the
+            // margin is undefined).
+            let key = |c: &&crate::rules::Check| {
+                let m = c.margin_pct.unwrap_or(match rule.comparator {
+                    crate::rules::Comparator::Min => c.value - c.limit,
+                    crate::rules::Comparator::Max => c.limit - c.value,
+                });
+                (std::cmp::Reverse(rank(c.verdict)), m)
+            };
+            let worst = checks
+                .iter()
+                .min_by(|a, b| {
+                    let (ra, ma) = key(a);
+                    let (rb, mb) = key(b);
+                    ra.cmp(&rb).then(ma.total_cmp(&mb))
+                })
+                .copied()?;
+            Some(RuleResult {
+                rule_id: rule.id.clone(),
+                metric: worst.metric.clone(),
+                severity: rule.severity,
+                verdict: worst.verdict,
+                margin_pct: worst.margin_pct,
+                target: worst.target.clone(),
+                value: worst.value,
+                limit: worst.limit,
+            })
+        })
+        .collect()
+}
+
+/// The interval result of one report and its rule outcome.
+pub fn interval_result(
+    report: &Report,
+    rules: &RuleSet,
+    outcome: &Outcome,
+    nodes: &[PolygonNode],
+    replacement_pct: f64,
+) -> Result<IntervalResult, Error> {
+    let a1_r = crate::life::a1(replacement_pct, "reliability_pct")?;
+    let worst = report
+        .bearings
+        .iter()
+        .min_by(|a, b| a.l10_km.total_cmp(&b.l10_km))
+        .ok_or_else(|| Error::Other("the report has no bearing".into()))?;
+    let (replacement_bearing, replacement_km) = report
+        .bearings
+        .iter()
+        .map(|b| (b.id.clone(), a1_r * b.a_iso * b.l10_km))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("non-empty");
+    let annual = report.route.annual_km;
+    let rules_res = rule_results(rules, outcome);
+    let names = |v: Verdict| -> Vec<String> {
+        rules_res
+            .iter()
+            .filter(|r| r.verdict == v)
+            .map(|r| r.rule_id.clone())
+            .collect()
+    };
+    let failed_rules = names(Verdict::Fail);
+    let warning_rules = names(Verdict::Warn);
+    Ok(IntervalResult {
+        interval_km: report.route.reprofiling_interval_km,
+        passes: failed_rules.is_empty(),
+        worst_bearing: worst.id.clone(),
+        worst_l10_km: worst.l10_km,
+        worst_l10_years: worst.l10_years,
+        worst_l10_iso281_km: report
+            .bearings
+            .iter()
+            .map(|b| b.l10_iso281_km)
+            .fold(f64::INFINITY, f64::min),
+        replacement_km,
+        replacement_years: replacement_km / annual,
+        replacement_bearing,
+        worst_damage_per_reprofiling_cycle: report
+            .bearings
+            .iter()
+            .map(|b| b.damage_per_reprofiling_cycle)
+            .fold(0.0, f64::max),
+        polygon_states: nodes
+            .iter()
+            .map(|n| PolygonState {
+                mileage_km: n.mileage_km,
+                weight: n.weight,
+                amplitudes_mm: n.harmonics.iter().map(|h| h.amplitude_mm).collect(),
+            })
+            .collect(),
+        conditions: report.conditions.len(),
+        bearings: report
+            .bearings
+            .iter()
+            .map(|b| BearingLife {
+                id: b.id.clone(),
+                l10_km: b.l10_km,
+                lnm_km: b.lnm_km,
+                damage_per_reprofiling_cycle: b.damage_per_reprofiling_cycle,
+            })
+            .collect(),
+        rules: rules_res,
+        failed_rules,
+        warning_rules,
+    })
+}
+
+/// Recommendation over the interval results (ascending interval): the longest passing interval
+/// (`None` when none passes), the text, and the error rules failing at the next longer interval.
+pub fn recommend(intervals: &[IntervalResult]) -> (Option<f64>, String, Vec<String>) {
+    let Some(i) = intervals.iter().rposition(|r| r.passes) else {
+        let first = intervals.first();
+        return (
+            None,
+            format!(
+                "no interval of the sweep passes every error-severity rule; even the shortest \
+                 ({} km) fails {}",
+                first.map_or(0.0, |r| r.interval_km),
+                first.map_or(String::new(), |r| r.failed_rules.join(", "))
+            ),
+            first.map_or(Vec::new(), |r| r.failed_rules.clone()),
+        );
+    };
+    let rec = &intervals[i];
+    match intervals.get(i + 1) {
+        None => (
+            Some(rec.interval_km),
+            format!(
+                "{} km, the longest interval of the sweep: every error-severity rule passes at \
+                 every interval, so the sweep's upper end limits the recommendation, not the \
+                 rules (extend --intervals-km to look further)",
+                rec.interval_km
+            ),
+            Vec::new(),
+        ),
+        Some(next) => {
+            let gaps = intervals[..i].iter().any(|r| !r.passes);
+            (
+                Some(rec.interval_km),
+                format!(
+                    "{} km: every error-severity rule passes; at {} km {} fails{}",
+                    rec.interval_km,
+                    next.interval_km,
+                    next.failed_rules.join(", "),
+                    if gaps {
+                        " (some shorter intervals fail: the verdict is not monotone in the \
+                         interval — see the table)"
+                    } else {
+                        ""
+                    }
+                ),
+                next.failed_rules.clone(),
+            )
+        }
+    }
+}
+
+/// Every error-severity rule id of a set (for messages).
+pub fn error_rule_ids(rules: &RuleSet) -> Vec<String> {
+    rules
+        .rules
+        .iter()
+        .filter(|r| r.severity == Severity::Error)
+        .map(|r| r.id.clone())
+        .collect()
+}

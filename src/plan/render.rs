@@ -1,0 +1,295 @@
+//! Readable forms of a maintenance plan: `plan.md`, `plan.html` (inline SVG: lives and rule
+//! margins against the interval) and the `plan.csv` / `plan.parquet` table. All deterministic
+//! apart from the timing line.
+
+use super::Plan;
+use crate::report::html::{esc, line_plot, Series};
+use crate::report::tables::Table;
+use crate::report_io::write_atomic;
+use std::fmt::Write as _;
+use std::path::Path;
+
+fn e3(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.3e}")
+    } else {
+        "∞".into()
+    }
+}
+
+fn margin(m: Option<f64>) -> String {
+    m.map_or("–".into(), |m| format!("{m:+.1} %"))
+}
+
+/// The headline sentence.
+fn headline(p: &Plan) -> String {
+    match p.recommended_interval_km {
+        Some(_) => format!("Recommended reprofiling interval: **{}**", p.recommendation),
+        None => format!("**No interval passes.** {}", p.recommendation),
+    }
+}
+
+pub fn markdown(p: &Plan) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Maintenance plan: {}\n", p.route);
+    let _ = writeln!(s, "{}\n", headline(p));
+    let _ = writeln!(
+        s,
+        "Rules `{}` ({}). Replacement / inspection point = smallest L_nm of the eight bearings at \
+         {} % reliability ({}). {} distinct conditions for {} intervals; polygon grid {} km.\n",
+        p.rules_name,
+        p.rules_file,
+        p.replacement_reliability_pct,
+        p.replacement_reliability_source,
+        p.conditions,
+        p.intervals.len(),
+        p.polygon_grid_km
+    );
+    let _ = writeln!(
+        s,
+        "| interval km | passes | worst bearing | worst L10 km | L10 years | ISO 281 L10 km | replacement km | replacement years | damage / cycle | failed rules | warnings |"
+    );
+    let _ = writeln!(s, "|---:|:---:|---|---:|---:|---:|---:|---:|---:|---|---|");
+    for r in &p.intervals {
+        let _ = writeln!(
+            s,
+            "| {:.0} | {} | {} | {} | {:.1} | {} | {} | {:.1} | {:.3e} | {} | {} |",
+            r.interval_km,
+            if r.passes { "yes" } else { "**no**" },
+            r.worst_bearing,
+            e3(r.worst_l10_km),
+            r.worst_l10_years,
+            e3(r.worst_l10_iso281_km),
+            e3(r.replacement_km),
+            r.replacement_years,
+            r.worst_damage_per_reprofiling_cycle,
+            r.failed_rules.join(", "),
+            r.warning_rules.join(", ")
+        );
+    }
+    let _ = writeln!(s, "\n## Rule margins (smallest over each rule's scopes)\n");
+    let ids: Vec<&str> = p
+        .intervals
+        .first()
+        .map(|r| r.rules.iter().map(|x| x.rule_id.as_str()).collect())
+        .unwrap_or_default();
+    let _ = writeln!(s, "| interval km | {} |", ids.join(" | "));
+    let _ = writeln!(s, "|---:|{}", "---:|".repeat(ids.len()));
+    for r in &p.intervals {
+        let cells: Vec<String> = r
+            .rules
+            .iter()
+            .map(|x| {
+                let m = margin(x.margin_pct);
+                match x.verdict {
+                    crate::rules::Verdict::Pass => m,
+                    v => format!("{m} ({})", v.as_str()),
+                }
+            })
+            .collect();
+        let _ = writeln!(s, "| {:.0} | {} |", r.interval_km, cells.join(" | "));
+    }
+    let _ = writeln!(s, "\n## Polygon states over the cycle\n");
+    for r in &p.intervals {
+        let states: Vec<String> = r
+            .polygon_states
+            .iter()
+            .map(|st| {
+                let a = st.amplitudes_mm.iter().cloned().fold(0.0, f64::max);
+                format!(
+                    "{:.0} km ({:.0} µm, w {:.4})",
+                    st.mileage_km,
+                    a * 1e3,
+                    st.weight
+                )
+            })
+            .collect();
+        let _ = writeln!(s, "- {:.0} km: {}", r.interval_km, states.join("; "));
+    }
+    let _ = writeln!(s, "\nQuadrature: {}\n", p.quadrature);
+    let _ = writeln!(
+        s,
+        "_Timing (not part of the byte-identity guarantee): {:.1} s wall, {} conditions simulated, {} from the cache._",
+        p.timing.wall_time_s, p.timing.conditions_simulated, p.timing.conditions_from_cache
+    );
+    s
+}
+
+pub fn html(p: &Plan) -> String {
+    let mut body = String::new();
+    let _ = write!(body, "<h1>Maintenance plan: {}</h1>", esc(&p.route));
+    let head = headline(p).replace("**", "");
+    let _ = write!(body, "<p><b>{}</b></p>", esc(&head));
+    let _ = write!(
+        body,
+        "<p>Rules <code>{}</code>; replacement point at {} % reliability ({}).</p>",
+        esc(&p.rules_name),
+        p.replacement_reliability_pct,
+        esc(&p.replacement_reliability_source)
+    );
+    let pts = |f: &dyn Fn(&super::IntervalResult) -> f64| -> Vec<(f64, f64)> {
+        p.intervals
+            .iter()
+            .map(|r| (r.interval_km / 1e3, f(r)))
+            .collect()
+    };
+    let lives = [
+        Series {
+            name: "worst L10 (raceway method)".into(),
+            points: pts(&|r| r.worst_l10_km / 1e6),
+            dashed: false,
+        },
+        Series {
+            name: format!(
+                "replacement point L_nm ({} %)",
+                p.replacement_reliability_pct
+            ),
+            points: pts(&|r| r.replacement_km / 1e6),
+            dashed: false,
+        },
+        Series {
+            name: "worst ISO 281 L10 (P_eq)".into(),
+            points: pts(&|r| r.worst_l10_iso281_km / 1e6),
+            dashed: true,
+        },
+    ];
+    let _ = write!(
+        body,
+        "<h2>Bearing life against the reprofiling interval</h2><figure id=\"plot-life\">{}</figure>",
+        line_plot(
+            "Worst-bearing life against the reprofiling interval",
+            "reprofiling interval, 1000 km",
+            "life, million km",
+            &lives,
+            false
+        )
+    );
+    let ids: Vec<String> = p
+        .intervals
+        .first()
+        .map(|r| r.rules.iter().map(|x| x.rule_id.clone()).collect())
+        .unwrap_or_default();
+    let margins: Vec<Series> = ids
+        .iter()
+        .enumerate()
+        .map(|(k, id)| Series {
+            name: id.clone(),
+            points: p
+                .intervals
+                .iter()
+                .filter_map(|r| {
+                    r.rules
+                        .get(k)
+                        .and_then(|x| x.margin_pct)
+                        .map(|m| (r.interval_km / 1e3, m))
+                })
+                .collect(),
+            dashed: p
+                .intervals
+                .first()
+                .and_then(|r| r.rules.get(k))
+                .is_some_and(|x| x.severity != crate::rules::Severity::Error),
+        })
+        .collect();
+    let _ = write!(
+        body,
+        "<h2>Rule margins against the interval</h2><p>Smallest margin over each rule's scopes, % \
+         (positive passes; dashed: warning-severity rules).</p><figure id=\"plot-margins\">{}</figure>",
+        line_plot(
+            "Rule margins against the reprofiling interval",
+            "reprofiling interval, 1000 km",
+            "margin, %",
+            &margins,
+            false
+        )
+    );
+    let _ = write!(
+        body,
+        "<h2>Intervals</h2><table><tr><th>interval km</th><th>passes</th><th>worst bearing</th><th>worst L10 km</th><th>replacement km</th><th>replacement years</th><th>damage / cycle</th><th>failed rules</th><th>warnings</th></tr>"
+    );
+    for r in &p.intervals {
+        let _ = write!(
+            body,
+            "<tr><td>{:.0}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.3e}</td><td>{}</td><td>{}</td></tr>",
+            r.interval_km,
+            if r.passes { "yes" } else { "<b>no</b>" },
+            esc(&r.worst_bearing),
+            e3(r.worst_l10_km),
+            e3(r.replacement_km),
+            r.replacement_years,
+            r.worst_damage_per_reprofiling_cycle,
+            esc(&r.failed_rules.join(", ")),
+            esc(&r.warning_rules.join(", "))
+        );
+    }
+    body.push_str("</table>");
+    let _ = write!(body, "<p>Quadrature: {}</p>", esc(&p.quadrature));
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axlelife plan: {}</title><style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;}}table{{border-collapse:collapse;font-size:12px}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:right}}figure{{margin:0}}</style></head><body>{}</body></html>\n",
+        esc(&p.route),
+        body
+    )
+}
+
+/// One row per interval: lives, replacement point, verdict, and each rule's margin.
+pub fn table(p: &Plan) -> Table {
+    let col = |f: &dyn Fn(&super::IntervalResult) -> f64| -> Vec<f64> {
+        p.intervals.iter().map(f).collect()
+    };
+    let mut t = Table::default()
+        .f("interval_km", col(&|r| r.interval_km))
+        .u(
+            "passes",
+            p.intervals.iter().map(|r| r.passes as u64).collect(),
+        )
+        .s(
+            "worst_bearing",
+            p.intervals
+                .iter()
+                .map(|r| r.worst_bearing.clone())
+                .collect(),
+        )
+        .f("worst_l10_km", col(&|r| r.worst_l10_km))
+        .f("worst_l10_years", col(&|r| r.worst_l10_years))
+        .f("worst_l10_iso281_km", col(&|r| r.worst_l10_iso281_km))
+        .f("replacement_km", col(&|r| r.replacement_km))
+        .f("replacement_years", col(&|r| r.replacement_years))
+        .f(
+            "worst_damage_per_reprofiling_cycle",
+            col(&|r| r.worst_damage_per_reprofiling_cycle),
+        )
+        .u(
+            "failed_rules",
+            p.intervals
+                .iter()
+                .map(|r| r.failed_rules.len() as u64)
+                .collect(),
+        );
+    let ids: Vec<String> = p
+        .intervals
+        .first()
+        .map(|r| r.rules.iter().map(|x| x.rule_id.clone()).collect())
+        .unwrap_or_default();
+    for (k, id) in ids.iter().enumerate() {
+        t = t.f(
+            &format!("margin_pct.{id}"),
+            col(&|r| {
+                r.rules
+                    .get(k)
+                    .and_then(|x| x.margin_pct)
+                    .unwrap_or(f64::NAN)
+            }),
+        );
+    }
+    t
+}
+
+/// Write plan.json, plan.md, plan.html, plan.csv and plan.parquet into `dir`, each atomically.
+pub fn write_all(p: &Plan, dir: &Path) -> crate::Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
+    let json = serde_json::to_string_pretty(p).map_err(|e| crate::Error::Other(e.to_string()))?;
+    write_atomic(&dir.join("plan.json"), format!("{json}\n").as_bytes())?;
+    write_atomic(&dir.join("plan.md"), markdown(p).as_bytes())?;
+    write_atomic(&dir.join("plan.html"), html(p).as_bytes())?;
+    table(p).write(dir, "plan")
+}
