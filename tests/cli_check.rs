@@ -219,6 +219,7 @@ fn every_metric_and_comparator_passes_and_fails() {
     let cases: Vec<(&str, &str, f64)> = vec![
         ("l10_km", "", 5.0e6),
         ("l10_years", "", 10.0),
+        ("l10_iso281_km", "", 1.1 * 5.0e6),
         ("lnm_km", "", 7.5e6),
         ("lnm_km", "reliability_pct: 95", a1_95 * 1.5 * 5.0e6),
         // Same reliability as the report: the report's value as it is.
@@ -626,7 +627,7 @@ fn evaluation_problems_exit_2_naming_the_rule() {
             "too-high",
             "exceedance_cycles",
             "worst_bearing",
-            "max: 1",
+            "min: 1",
             "level_kn: 25\nper: 1000_km",
         ),
     ]));
@@ -878,4 +879,32 @@ fn check_time_on_a_cached_report() {
         size / 1000,
         dt.as_secs_f64() * 1e3
     );
+}
+
+#[test]
+fn a_max_exceedance_rule_above_the_table_uses_the_top_count_as_a_bound() {
+    let f = Fixture::new();
+    // Top of the fixture table: 20 kN, 1e6·10^-5 per 1000 km in row 1, half of it in row 2.
+    let top = 1.5e6 * 10f64.powf(-20.0 / 4.0);
+    let (code, checks) = f.checks(&file(&[
+        rule(
+            "bound-pass",
+            "exceedance_cycles",
+            "axlebox1_left",
+            &format!("max: {}", 1.01 * top),
+            "level_kn: 25\nper: 1000_km",
+        ),
+        rule(
+            "bound-fail",
+            "exceedance_cycles",
+            "axlebox1_left",
+            &format!("max: {}", 0.99 * top),
+            "level_kn: 25\nper: 1000_km",
+        ),
+    ]));
+    assert_eq!(code, 1);
+    let pass = find(&checks, "bound-pass");
+    assert!(close(pass[0]["value"].as_f64().unwrap(), top), "{pass:?}");
+    assert_eq!(pass[0]["verdict"], "pass");
+    assert_eq!(find(&checks, "bound-fail")[0]["verdict"], "fail");
 }

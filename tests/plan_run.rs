@@ -60,10 +60,13 @@ fn plan(dir: &Path, rules_file: &str, intervals: &str, out: &str) -> Plan {
             out,
             "--cache-dir",
             "cache",
+            "--interval-reports",
         ],
     );
     assert!(r.code == 0 || r.code == 1, "{}\n{}", r.stdout, r.stderr);
     let text = std::fs::read_to_string(dir.join(out).join("plan.json")).unwrap();
+    // The file is exactly the library's contract type (unknown or missing fields fail).
+    serde_json::from_str::<axlelife::plan::Plan>(&text).unwrap();
     Plan {
         code: r.code,
         stdout: r.stdout,
@@ -115,8 +118,22 @@ fn plan_sweeps_reuses_the_cache_and_recommends_the_longest_passing_interval() {
     assert_eq!(simulated(&a), (4, 0));
     // Replacement point at the rule file's 95 %.
     assert_eq!(a.json["replacement_reliability_pct"], 95.0);
-    for f in ["plan.json", "plan.md", "plan.html", "plan.csv", "plan.parquet"] {
+    for f in [
+        "plan.json",
+        "plan.md",
+        "plan.html",
+        "plan.csv",
+        "plan.parquet",
+    ] {
         assert!(dir.join("a").join(f).is_file(), "{f}");
+    }
+    // --interval-reports: every interval's full route report.
+    for km in ["50000", "100000", "150000"] {
+        assert!(dir
+            .join("a/intervals")
+            .join(km)
+            .join("report.json")
+            .is_file());
     }
     let html = std::fs::read_to_string(dir.join("a/plan.html")).unwrap();
     assert_eq!(html.matches("<svg").count(), 2);
@@ -215,11 +232,20 @@ fn bad_plan_arguments_exit_2_before_any_simulation() {
             ],
         )
     };
-    for bad in ["200000..100000:50000", "0..100000:50000", "50000..100000:0", "x"] {
+    for bad in [
+        "200000..100000:50000",
+        "0..100000:50000",
+        "50000..100000:0",
+        "x",
+    ] {
         args(bad, "ok.yaml").bad_input(&["--intervals-km", bad]);
     }
     args("50000", "missing.yaml").bad_input(&["missing.yaml"]);
-    write_file(dir, "broken.yaml", "version: 1\nrules:\n  - id: x\n    metric: nope\n");
+    write_file(
+        dir,
+        "broken.yaml",
+        "version: 1\nrules:\n  - id: x\n    metric: nope\n",
+    );
     args("50000", "broken.yaml").bad_input(&["broken.yaml"]);
     // Nothing was simulated or written.
     assert!(!dir.join("cache").exists());

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// Rule file (path, or built-in name: multiple-unit-guideline, strict-example).
+    /// Rule file (path, or built-in name: multiple-unit-guideline, reprofiling-planning, strict-example).
     #[arg(long)]
     pub rules: String,
     /// Route report (`report.json`, schema_version 1).

@@ -87,6 +87,11 @@ pub const BUILTINS: &[Builtin] = &[
     ),
     builtin!("rules", "strict-example", "rules/strict-example.yaml"),
     builtin!(
+        "rules",
+        "reprofiling-planning",
+        "rules/reprofiling-planning.yaml"
+    ),
+    builtin!(
         "route",
         "reference-hsr",
         "profiles/routes/reference-hsr.yaml"
@@ -262,6 +267,7 @@ pub fn schemas() -> Vec<(&'static str, String)> {
         ("route.schema.json", one::<RouteSpec>()),
         ("report.schema.json", one::<crate::report::Report>()),
         ("rules.schema.json", one::<crate::rules::RuleFile>()),
+        ("plan.schema.json", one::<crate::plan::Plan>()),
     ]
 }
 

@@ -104,8 +104,8 @@ impl Outcome {
     }
 }
 
-/// Evaluate every rule. Problems that make a rule impossible to evaluate (a level outside the
-/// exceedance table, a bearing the report does not have) are input errors, all reported at once.
+/// Evaluate every rule. Problems that make a rule impossible to evaluate (a `min` exceedance rule
+/// above the exceedance table, a bearing the report does not have) are input errors, all reported at once.
 pub fn evaluate(rules: &RuleSet, report: &Report) -> Result<Outcome, Error> {
     let mut checks = Vec::new();
     let mut errors = Vec::new();
@@ -152,12 +152,18 @@ fn evaluate_rule(rule: &Rule, report: &Report) -> Result<Vec<Check>, String> {
             .bearings
             .iter()
             .map(|b| -> Result<(String, f64), String> {
-                Ok((b.id.clone(), bearing_value(&rule.metric, b, report)?))
+                Ok((
+                    b.id.clone(),
+                    bearing_value(&rule.metric, rule.comparator, b, report)?,
+                ))
             })
             .collect::<Result<_, String>>()?,
         Scope::Bearing(id) => {
             let b = bearing(id.as_str())?;
-            vec![(b.id.clone(), bearing_value(&rule.metric, b, report)?)]
+            vec![(
+                b.id.clone(),
+                bearing_value(&rule.metric, rule.comparator, b, report)?,
+            )]
         }
         Scope::EachRow | Scope::WorstRow => {
             let mut v = Vec::new();
@@ -165,7 +171,7 @@ fn evaluate_rule(rule: &Rule, report: &Report) -> Result<Vec<Check>, String> {
                 for r in &b.rows {
                     v.push((
                         format!("{}.row{}", b.id, r.row),
-                        row_value(&rule.metric, b, r)?,
+                        row_value(&rule.metric, rule.comparator, b, r)?,
                     ));
                 }
             }
@@ -178,7 +184,10 @@ fn evaluate_rule(rule: &Rule, report: &Report) -> Result<Vec<Check>, String> {
                 .iter()
                 .find(|r| r.row == *row)
                 .ok_or_else(|| format!("bearing `{id}` has no row {row} in the report"))?;
-            vec![(format!("{id}.row{row}"), row_value(&rule.metric, b, r)?)]
+            vec![(
+                format!("{id}.row{row}"),
+                row_value(&rule.metric, rule.comparator, b, r)?,
+            )]
         }
     };
     if values.is_empty() {
@@ -241,10 +250,16 @@ fn judge(rule: &Rule, target: String, value: f64) -> Check {
     }
 }
 
-fn bearing_value(m: &Metric, b: &BearingReport, report: &Report) -> Result<f64, String> {
+fn bearing_value(
+    m: &Metric,
+    comparator: Comparator,
+    b: &BearingReport,
+    report: &Report,
+) -> Result<f64, String> {
     Ok(match *m {
         Metric::L10Km => b.l10_km,
         Metric::L10Years => b.l10_years,
+        Metric::L10Iso281Km => b.l10_iso281_km,
         Metric::LnmKm { reliability_pct } => match reliability_pct {
             Some(r) if r != report.reliability_pct => {
                 let a1 =
@@ -263,7 +278,7 @@ fn bearing_value(m: &Metric, b: &BearingReport, report: &Report) -> Result<f64, 
             }
             let mut sum = 0.0;
             for r in &b.rows {
-                sum += exceedance(&r.exceedance, level_kn, per)
+                sum += exceedance_for(comparator, &r.exceedance, level_kn, per)
                     .map_err(|e| format!("{}.row{}: {e}", b.id, r.row))?;
             }
             sum
@@ -272,13 +287,20 @@ fn bearing_value(m: &Metric, b: &BearingReport, report: &Report) -> Result<f64, 
     })
 }
 
-fn row_value(m: &Metric, b: &BearingReport, r: &RowReport) -> Result<f64, String> {
+fn row_value(
+    m: &Metric,
+    comparator: Comparator,
+    b: &BearingReport,
+    r: &RowReport,
+) -> Result<f64, String> {
     Ok(match *m {
         Metric::L10Km => r.l10_km,
         Metric::PeakOuterContactLoadKn => r.peak_outer_contact_load_n / 1000.0,
         Metric::PeakContactStressMpa => r.peak_contact_stress_mpa,
-        Metric::ExceedanceCycles { level_kn, per } => exceedance(&r.exceedance, level_kn, per)
-            .map_err(|e| format!("{}.row{}: {e}", b.id, r.row))?,
+        Metric::ExceedanceCycles { level_kn, per } => {
+            exceedance_for(comparator, &r.exceedance, level_kn, per)
+                .map_err(|e| format!("{}.row{}: {e}", b.id, r.row))?
+        }
         // Rule validation refuses row scopes for the other metrics.
         _ => {
             return Err(format!(
@@ -287,6 +309,29 @@ fn row_value(m: &Metric, b: &BearingReport, r: &RowReport) -> Result<f64, String
             ))
         }
     })
+}
+
+/// [`exceedance`] for a rule with `comparator`. Above the table's top level (the level reached
+/// once in the design life, or just above the largest counted peak when the fitted tail is
+/// bounded) the curve can only fall further, so for a `max` rule the count at the top is a valid
+/// upper bound and is used: the rule passes when even the bound is within the limit. A `min`
+/// rule above the table cannot be decided and stays an error.
+pub fn exceedance_for(
+    comparator: Comparator,
+    table: &[ExceedancePoint],
+    level_kn: f64,
+    per: Per,
+) -> Result<f64, String> {
+    let top = table.iter().max_by(|a, b| a.level_n.total_cmp(&b.level_n));
+    match top {
+        Some(t) if comparator == Comparator::Max && level_kn * 1000.0 > t.level_n => {
+            Ok(match per {
+                Per::Per1000Km => t.cycles_per_1000_km,
+                Per::DesignLife => t.cycles_design_life,
+            })
+        }
+        _ => exceedance(table, level_kn, per),
+    }
 }
 
 /// Cycles reaching `level_kn`, interpolated log-linearly in the count between the table's two
@@ -346,6 +391,13 @@ mod tests {
         assert!((exceedance(&t, 15.0, Per::DesignLife).unwrap() - 1e7).abs() < 1e-3);
         // Linear towards a zero count.
         assert!((exceedance(&t, 25.0, p).unwrap() - 500.0).abs() < 1e-9);
+        // Above the table: the top count bounds a `max` rule; a `min` rule cannot be decided.
+        assert_eq!(exceedance_for(Comparator::Max, &t, 31.0, p), Ok(0.0));
+        assert_eq!(
+            exceedance_for(Comparator::Max, &t[..2], 31.0, p),
+            Ok(1000.0)
+        );
+        assert!(exceedance_for(Comparator::Min, &t, 31.0, p).is_err());
         let e = exceedance(&t, 31.0, p).unwrap_err();
         assert!(e.contains("10 – 30 kN"), "{e}");
         assert!(exceedance(&[], 1.0, p).is_err());

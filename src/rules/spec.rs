@@ -118,6 +118,10 @@ pub enum MetricName {
     L10Km,
     /// Basic rating life, years. Bearing.
     L10Years,
+    /// ISO 281 basic rating life from the dynamic equivalent load, L10 = (C/P_eq)^(10/3), km.
+    /// Bearing. (The standard's figure, usually several times below the raceway method's
+    /// `l10_km` at the low P/C of axle boxes: see the README.)
+    L10Iso281Km,
     /// Modified life a1 · a_ISO · L10, km, at `reliability_pct` (default: the report's). Bearing.
     LnmKm,
     /// Dynamic equivalent load P_eq, kN. Bearing.
@@ -136,9 +140,10 @@ pub enum MetricName {
 }
 
 impl MetricName {
-    pub const ALL: [MetricName; 9] = [
+    pub const ALL: [MetricName; 10] = [
         MetricName::L10Km,
         MetricName::L10Years,
+        MetricName::L10Iso281Km,
         MetricName::LnmKm,
         MetricName::PEqKn,
         MetricName::PeakOuterContactLoadKn,
@@ -152,6 +157,7 @@ impl MetricName {
         match self {
             MetricName::L10Km => "l10_km",
             MetricName::L10Years => "l10_years",
+            MetricName::L10Iso281Km => "l10_iso281_km",
             MetricName::LnmKm => "lnm_km",
             MetricName::PEqKn => "p_eq_kn",
             MetricName::PeakOuterContactLoadKn => "peak_outer_contact_load_kn",
@@ -176,7 +182,7 @@ impl MetricName {
     /// Unit shown next to values ("" for dimensionless).
     pub fn unit(self) -> &'static str {
         match self {
-            MetricName::L10Km | MetricName::LnmKm => "km",
+            MetricName::L10Km | MetricName::LnmKm | MetricName::L10Iso281Km => "km",
             MetricName::L10Years => "years",
             MetricName::PEqKn | MetricName::PeakOuterContactLoadKn => "kN",
             MetricName::PeakContactStressMpa => "MPa",
@@ -441,6 +447,7 @@ impl Comparator {
 pub enum Metric {
     L10Km,
     L10Years,
+    L10Iso281Km,
     /// `None`: the report's `lnm_km` as it is.
     LnmKm {
         reliability_pct: Option<f64>,
@@ -461,6 +468,7 @@ impl Metric {
         match self {
             Metric::L10Km => MetricName::L10Km,
             Metric::L10Years => MetricName::L10Years,
+            Metric::L10Iso281Km => MetricName::L10Iso281Km,
             Metric::LnmKm { .. } => MetricName::LnmKm,
             Metric::PEqKn => MetricName::PEqKn,
             Metric::PeakOuterContactLoadKn => MetricName::PeakOuterContactLoadKn,
@@ -516,7 +524,8 @@ pub struct RuleSet {
     pub rules: Vec<Rule>,
 }
 
-/// Load a rule file by path or built-in name (`multiple-unit-guideline`, `strict-example`).
+/// Load a rule file by path or built-in name (`multiple-unit-guideline`, `reprofiling-planning`,
+/// `strict-example`).
 pub fn load(name_or_path: &str) -> Result<RuleSet, Error> {
     let loaded = config::load::<RuleFile>("rules", name_or_path)?;
     Ok(resolve(
@@ -544,6 +553,7 @@ fn resolve(file: &RuleFile, origin: PathBuf, text: &str) -> RuleSet {
             let metric = match r.metric {
                 MetricName::L10Km => Metric::L10Km,
                 MetricName::L10Years => Metric::L10Years,
+                MetricName::L10Iso281Km => Metric::L10Iso281Km,
                 MetricName::LnmKm => Metric::LnmKm {
                     reliability_pct: r.reliability_pct.or(d.reliability_pct),
                 },
