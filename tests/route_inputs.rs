@@ -99,3 +99,23 @@ fn reference_route_expands_without_simulating() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(r.stdout.contains("108 conditions"), "{}", r.stdout);
 }
+
+#[test]
+fn bad_rail_roughness() {
+    let with = |r: &str| {
+        GOOD.replace(
+            "irregularity: {spectrum: cn-hsr-ballastless}",
+            &format!("irregularity: {{spectrum: cn-hsr-ballastless, rail_roughness: {r}}}"),
+        )
+    };
+    run_text(&with("{offset_db: 45}")).bad_input(&[
+        "r.yaml:14:",
+        "segments[0].irregularity.rail_roughness.offset_db",
+        "= 45",
+    ]);
+    run_text(&with("{min_wavelength_m: 2}")).bad_input(&[
+        "segments[0].irregularity.rail_roughness.min_wavelength_m",
+        "= 2",
+    ]);
+    run_text(&with("{offset: 3}")).bad_input(&["r.yaml:14:", "offset"]);
+}

@@ -21,6 +21,8 @@ struct Small {
     polygon: bool,
     /// Constant 80 µm polygon (one state) instead of the growing one.
     worn: bool,
+    /// Rail roughness at this offset from the ISO 3095 limit, dB (absent: none).
+    roughness_db: Option<f64>,
 }
 
 impl Default for Small {
@@ -30,6 +32,7 @@ impl Default for Small {
             annual_km: 400_000.0,
             polygon: true,
             worn: false,
+            roughness_db: None,
         }
     }
 }
@@ -55,7 +58,10 @@ impl Small {
         );
         for (n, l, v, k) in &self.segments {
             s.push_str(&format!(
-                "  - name: {n}\n    length_km: {l}\n    speed_kmh: {v}\n    irregularity: {{spectrum: cn-hsr-ballastless, scale: {k}}}\n"
+                "  - name: {n}\n    length_km: {l}\n    speed_kmh: {v}\n    irregularity: {{spectrum: cn-hsr-ballastless, scale: {k}{}}}\n",
+                self.roughness_db
+                    .map(|db| format!(", rail_roughness: {{offset_db: {db}}}"))
+                    .unwrap_or_default()
             ));
         }
         s
@@ -351,6 +357,33 @@ fn l10_falls_with_speed_irregularity_and_polygon_amplitude() {
         dmg(100_000.0),
         dmg(0.0)
     );
+}
+
+#[test]
+fn rail_roughness_raises_the_roller_loads_and_lowers_l10() {
+    // Round wheels, 300 km/h: the geometry spectrum alone against the same sample with the ISO
+    // 3095 limit roughness below its 2 m shortest wavelength (as the paper's track cases).
+    let route = |db: Option<f64>| Small {
+        segments: vec![("line", 10.0, 300.0, 1.0)],
+        polygon: false,
+        roughness_db: db,
+        ..Small::default()
+    };
+    let plain = run_route(&route(None), &[]).json;
+    let rough = run_route(&route(Some(0.0)), &[]).json;
+    let peak = |v: &Value| {
+        v["bearings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|b| b["peak_outer_contact_load_n"].as_f64().unwrap())
+            .fold(0.0, f64::max)
+    };
+    assert!(peak(&rough) > peak(&plain), "{} vs {}", peak(&rough), peak(&plain));
+    assert!(min_l10(&rough) < min_l10(&plain));
+    // Different conditions (the roughness is part of the id), same seed (same geometry sample).
+    assert_ne!(plain["conditions"][0]["id"], rough["conditions"][0]["id"]);
+    assert_eq!(plain["conditions"][0]["seed"], rough["conditions"][0]["seed"]);
 }
 
 #[test]

@@ -1,6 +1,8 @@
 # Reference high-speed route (a design of this project, not a real line): 555 km of ballastless
 # slab track run at 250–350 km/h, with large-radius curves, a welded city section with dipped
-# welds, older track with a larger irregularity, the Chinese TB/T 3352-2014 spectrum throughout,
+# welds, older track with a larger irregularity, the Chinese TB/T 3352-2014 spectrum throughout
+# with short-wave rail roughness at the ISO 3095:2013 limit level below its 2 m shortest
+# wavelength (as the paper-comparison track cases: the spectrum alone stops at ≈ 35–50 Hz),
 # and wheels reprofiled every 200 000 km. `axlelife run profiles/routes/reference-hsr.yaml`.
 name: reference-hsr
 description: >-
@@ -41,7 +43,7 @@ segments:
     speed_kmh: 250
     curve_radius_m: 5500
     cant_mm: 90
-    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0}
+    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0, rail_roughness: {offset_db: 0}}
     defects:
       # Thermite welds with a small dip, one every 2 km on both rails.
       dipped_joints_per_km: 0.5
@@ -49,25 +51,25 @@ segments:
   - name: plain-north
     length_km: 180
     speed_kmh: 350
-    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0}
+    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0, rail_roughness: {offset_db: 0}}
   - name: river-curve
     length_km: 40
     speed_kmh: 300
     curve_radius_m: 7000
     cant_mm: 140
-    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0}
+    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0, rail_roughness: {offset_db: 0}}
   - name: plain-south
     length_km: 220
     speed_kmh: 350
-    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0}
+    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0, rail_roughness: {offset_db: 0}}
   - name: hill-section
     length_km: 60
     speed_kmh: 300
     curve_radius_m: 9000
     cant_mm: 120
     # Older track, 30 % larger irregularity amplitude.
-    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.3}
+    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.3, rail_roughness: {offset_db: 0}}
   - name: city-approach
     length_km: 30
     speed_kmh: 250
-    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.2}
+    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.2, rail_roughness: {offset_db: 0}}

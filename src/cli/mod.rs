@@ -74,8 +74,27 @@ pub const EXIT_OK: u8 = 0;
 pub const EXIT_RULE_FAILED: u8 = 1;
 pub const EXIT_ERROR: u8 = 2;
 
+/// Restore the default action of SIGPIPE, as Unix command-line tools have it: `axlelife … |
+/// head` then ends quietly when the reader closes the pipe, instead of panicking in `println!`
+/// (Rust ignores SIGPIPE by default, so every write to a closed pipe is an error).
+#[cfg(unix)]
+fn default_sigpipe() {
+    const SIGPIPE: i32 = 13; // Linux and macOS
+    const SIG_DFL: usize = 0;
+    unsafe extern "C" {
+        fn signal(signum: i32, handler: usize) -> usize;
+    }
+    // SAFETY: `signal` from the C library, called once at start-up before any thread exists,
+    // with the default disposition.
+    unsafe {
+        signal(SIGPIPE, SIG_DFL);
+    }
+}
+
 /// Entry point of the binary.
 pub fn main() -> ExitCode {
+    #[cfg(unix)]
+    default_sigpipe();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

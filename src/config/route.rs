@@ -211,6 +211,12 @@ pub struct IrregularitySpec {
     /// Measured irregularity CSV (relative to this file); the window is taken from its start.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub measured_file: Option<String>,
+    /// Short-wave rail roughness (ISO 3095:2013 limit levels shifted by `offset_db`, down to
+    /// `min_wavelength_m`) added below the irregularity's shortest wavelength, both rails
+    /// independent; absent: none. The geometry spectra stop at 1–2 m (≈ 35–70 Hz at speed),
+    /// so without it the roller loads miss the short-wave excitation (see the README).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rail_roughness: Option<super::case::RailRoughnessSpec>,
 }
 
 fn default_scale() -> f64 {
@@ -433,6 +439,9 @@ impl Validate for SegmentSpec {
                     "spectrum and measured_file",
                     "give exactly one of spectrum and measured_file",
                 ),
+            }
+            if let Some(r) = &irr.rail_roughness {
+                v.item("rail_roughness", r);
             }
         });
         if let Some(d) = &self.defects {

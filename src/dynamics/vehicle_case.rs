@@ -214,31 +214,31 @@ fn irregularity(
 }
 
 /// The rail-roughness sample: ISO 3095 levels bridged to the geometry spectrum at its shortest
-/// wavelength, on a grid of a quarter of the shortest roughness wavelength, with a seed of its
-/// own derived from the case seed.
-fn rail_roughness(
+/// wavelength (when there is one: a measured profile has none), on a grid of a quarter of the
+/// shortest roughness wavelength, `length_m` long, with a seed of its own derived from `seed`.
+/// Shared by `simulate` cases and route conditions.
+pub(crate) fn rail_roughness(
     spec: &RailRoughnessSpec,
-    geometry: &Spectrum,
-    speed: f64,
-    duration: f64,
-    start_m: f64,
+    geometry: Option<&Spectrum>,
+    length_m: f64,
     seed: u64,
 ) -> Result<crate::excitation::profile::RailIrregularity, Error> {
     use crate::excitation::spectra::Component;
-    let lam = geometry.band.min_m;
-    let f = 1.0 / lam;
-    let bridge = (lam >= 0.4).then(|| {
-        let s = geometry.scale * geometry.scale;
-        let per_rail = geometry.component(Component::Vertical).model.psd(f)
-            + 0.25 * geometry.component(Component::CrossLevel).model.psd(f);
-        (lam, s * per_rail)
+    let bridge = geometry.and_then(|geometry| {
+        let lam = geometry.band.min_m;
+        let f = 1.0 / lam;
+        (lam >= 0.4).then(|| {
+            let s = geometry.scale * geometry.scale;
+            let per_rail = geometry.component(Component::Vertical).model.psd(f)
+                + 0.25 * geometry.component(Component::CrossLevel).model.psd(f);
+            (lam, s * per_rail)
+        })
     });
     let r =
         crate::excitation::roughness::rail_roughness(spec.offset_db, spec.min_wavelength_m, bridge);
-    let length = (start_m.abs() + speed * duration + 100.0).max(500.0);
     let grid = synthesise(
         &r,
-        length,
+        length_m,
         spec.min_wavelength_m / 4.0,
         seed ^ 0x5EED_0F2A_11AA_u64,
     )?;
@@ -278,10 +278,8 @@ pub fn run_vehicle_case(
         (Some(s), Some(sp)) => match &s.rail_roughness {
             Some(r) => Some(rail_roughness(
                 r,
-                sp,
-                speed,
-                inp.duration_s,
-                case.start_m,
+                Some(sp),
+                (case.start_m.abs() + speed * inp.duration_s + 100.0).max(500.0),
                 inp.seed,
             )?),
             None => None,

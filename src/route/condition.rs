@@ -13,6 +13,7 @@
 //!   equivalent load P0, the largest roller loads (outer and inner, per row) and the largest load
 //!   at each outer-raceway position (paper Fig. 20).
 
+use crate::config::case::RailRoughnessSpec;
 use crate::config::route::{FlatOnWheelSpec, JointSpec};
 use crate::config::{BearingSpec, TrackSpec, VehicleSpec};
 use crate::dynamics::observers::Observer;
@@ -64,6 +65,10 @@ pub struct Condition {
     pub cant_mm: f64,
     pub payload_kg: f64,
     pub irregularity: IrregularityInput,
+    /// Short-wave rail roughness on top of the irregularity (absent: none; then it is left out
+    /// of the canonical JSON, so ids of conditions without it are unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rail_roughness: Option<RailRoughnessSpec>,
     pub joints: Option<JointInput>,
     /// Polygon harmonics (same on every wheel).
     pub polygon: Vec<HarmonicSpec>,
@@ -441,14 +446,19 @@ fn build_rail(
 ) -> Result<crate::dynamics::excitation_input::RailInput, Error> {
     use crate::excitation::{synthesise, Spectrum, TrackDefects};
     let len = irregularity_length_m(c);
+    let mut geometry = None;
     let grid = match &c.irregularity {
         IrregularityInput::Spectrum { name, scale } => {
             let s = Spectrum::load(name)?.with_scale(*scale);
-            synthesise(&s, len, IRREGULARITY_DX_M, c.seed)?
+            let g = synthesise(&s, len, IRREGULARITY_DX_M, c.seed)?;
+            geometry = Some(s);
+            g
         }
         IrregularityInput::SpectrumFile { path, scale, .. } => {
             let s = Spectrum::from_csv(std::path::Path::new(path))?.with_scale(*scale);
-            synthesise(&s, len, IRREGULARITY_DX_M, c.seed)?
+            let g = synthesise(&s, len, IRREGULARITY_DX_M, c.seed)?;
+            geometry = Some(s);
+            g
         }
         IrregularityInput::Measured { path, .. } => {
             let m =
@@ -484,8 +494,15 @@ fn build_rail(
     }
     Ok(crate::dynamics::excitation_input::RailInput {
         irregularity: Some(grid.to_rail_irregularity()),
-        // Short-wave rail roughness is not yet a route-file option (the paper cases have it).
-        roughness: None,
+        roughness: match &c.rail_roughness {
+            Some(r) => Some(crate::dynamics::vehicle_case::rail_roughness(
+                r,
+                geometry.as_ref(),
+                len + start_m,
+                c.seed,
+            )?),
+            None => None,
+        },
         defects: TrackDefects::new(dips),
     })
 }

@@ -273,6 +273,7 @@ pub fn expand(inputs: &RouteInputs) -> Result<Expansion, Error> {
                             cant_mm: seg.cant_mm.unwrap_or(0.0),
                             payload_kg: ls.payload_kg,
                             irregularity: irregularity.clone(),
+                            rail_roughness: seg.irregularity.rail_roughness.clone(),
                             joints: *joint,
                             polygon: node.harmonics.clone(),
                             flats: r.wheels.flats.clone(),
