@@ -119,3 +119,17 @@ fn bad_rail_roughness() {
     ]);
     run_text(&with("{offset: 3}")).bad_input(&["r.yaml:14:", "offset"]);
 }
+
+#[test]
+fn bad_curve_hand() {
+    let r = run_text(&GOOD.replace(
+        "speed_kmh: 300\n",
+        "speed_kmh: 300\n    curve_hand: right\n",
+    ));
+    r.bad_input(&["segments[0].curve_hand", "needs curve_radius_m"]);
+    let r = run_text(&GOOD.replace(
+        "speed_kmh: 300\n",
+        "speed_kmh: 300\n    curve_radius_m: 7000\n    curve_hand: sideways\n",
+    ));
+    r.bad_input(&["r.yaml:15:", "sideways", "left"]);
+}

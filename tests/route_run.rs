@@ -23,6 +23,8 @@ struct Small {
     worn: bool,
     /// Rail roughness at this offset from the ISO 3095 limit, dB (absent: none).
     roughness_db: Option<f64>,
+    /// Curve (radius m, hand) on every segment, no cant.
+    curve: Option<(f64, &'static str)>,
 }
 
 impl Default for Small {
@@ -33,6 +35,7 @@ impl Default for Small {
             polygon: true,
             worn: false,
             roughness_db: None,
+            curve: None,
         }
     }
 }
@@ -58,7 +61,10 @@ impl Small {
         );
         for (n, l, v, k) in &self.segments {
             s.push_str(&format!(
-                "  - name: {n}\n    length_km: {l}\n    speed_kmh: {v}\n    irregularity: {{spectrum: cn-hsr-ballastless, scale: {k}{}}}\n",
+                "  - name: {n}\n    length_km: {l}\n    speed_kmh: {v}\n{}    irregularity: {{spectrum: cn-hsr-ballastless, scale: {k}{}}}\n",
+                self.curve
+                    .map(|(r, hand)| format!("    curve_radius_m: {r}\n    curve_hand: {hand}\n"))
+                    .unwrap_or_default(),
                 self.roughness_db
                     .map(|db| format!(", rail_roughness: {{offset_db: {db}}}"))
                     .unwrap_or_default()
@@ -379,11 +385,66 @@ fn rail_roughness_raises_the_roller_loads_and_lowers_l10() {
             .map(|b| b["peak_outer_contact_load_n"].as_f64().unwrap())
             .fold(0.0, f64::max)
     };
-    assert!(peak(&rough) > peak(&plain), "{} vs {}", peak(&rough), peak(&plain));
+    assert!(
+        peak(&rough) > peak(&plain),
+        "{} vs {}",
+        peak(&rough),
+        peak(&plain)
+    );
     assert!(min_l10(&rough) < min_l10(&plain));
     // Different conditions (the roughness is part of the id), same seed (same geometry sample).
     assert_ne!(plain["conditions"][0]["id"], rough["conditions"][0]["id"]);
-    assert_eq!(plain["conditions"][0]["seed"], rough["conditions"][0]["seed"]);
+    assert_eq!(
+        plain["conditions"][0]["seed"],
+        rough["conditions"][0]["seed"]
+    );
+}
+
+#[test]
+fn curve_hand_decides_which_side_is_loaded_and_both_runs_each_half() {
+    // 5500 m without cant at 250 km/h: 0.88 m/s² uncompensated, the outer rail's axle boxes
+    // carry more. Left-hand curve: the right side is outside.
+    let route = |hand: &'static str| Small {
+        segments: vec![("curve", 10.0, 250.0, 1.0)],
+        polygon: false,
+        curve: Some((5500.0, hand)),
+        ..Small::default()
+    };
+    let side_damage = |v: &Value, side: &str| -> f64 {
+        v["bearings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|b| b["side"] == side)
+            .map(|b| 1.0 / b["l10_km"].as_f64().unwrap())
+            .sum()
+    };
+    let left = run_route(&route("left"), &[]).json;
+    let right = run_route(&route("right"), &[]).json;
+    assert!(side_damage(&left, "right") > side_damage(&left, "left"));
+    assert!(side_damage(&right, "left") > side_damage(&right, "right"));
+    assert_eq!(left["conditions"][0]["curve_radius_m"], 5500.0);
+    assert_eq!(right["conditions"][0]["curve_radius_m"], -5500.0);
+    // `both`: the two conditions at half weight each; the damage is their mean.
+    let both = run_route(&route("both"), &[]).json;
+    let cs = both["conditions"].as_array().unwrap();
+    assert_eq!(cs.len(), 2);
+    let w: Vec<f64> = cs
+        .iter()
+        .map(|c| c["weight_km"].as_f64().unwrap())
+        .collect();
+    assert!((w[0] - w[1]).abs() <= 1e-9 * w[0]);
+    // Each bearing's damage per km is additive over conditions: the mean of the two hands.
+    for (k, b) in both["bearings"].as_array().unwrap().iter().enumerate() {
+        let d = |v: &Value| 1.0 / v["bearings"][k]["l10_km"].as_f64().unwrap();
+        let mean = 0.5 * (d(&left) + d(&right));
+        assert!(
+            (d(&both) - mean).abs() <= 1e-9 * mean,
+            "{}: {} vs {mean}",
+            b["id"],
+            d(&both)
+        );
+    }
 }
 
 #[test]

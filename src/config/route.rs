@@ -191,6 +191,11 @@ pub struct SegmentSpec {
     /// Cant (superelevation) in the curve, mm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cant_mm: Option<f64>,
+    /// Which way the curve turns: `left` (the default, as before this field existed), `right`,
+    /// or `both` (half of the segment's mileage each way: a line whose curves turn both ways
+    /// loads the left and right axle boxes alike).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curve_hand: Option<CurveHand>,
     /// Track irregularity: a spectrum with a scale, or a measured profile file.
     pub irregularity: IrregularitySpec,
     /// Local defects (optional).
@@ -221,6 +226,15 @@ pub struct IrregularitySpec {
 
 fn default_scale() -> f64 {
     1.0
+}
+
+/// Direction of a curve (seen in the direction of travel).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum CurveHand {
+    Left,
+    Right,
+    Both,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -401,6 +415,13 @@ impl Validate for SegmentSpec {
             v.range(f, x, 150.0, 1e6)
         });
         v.optional("cant_mm", self.cant_mm, |v, f, x| v.range(f, x, 0.0, 200.0));
+        if self.curve_hand.is_some() && self.curve_radius_m.is_none() {
+            v.fail(
+                "curve_hand",
+                format!("{:?}", self.curve_hand.expect("some")).to_lowercase(),
+                "curve_hand needs curve_radius_m",
+            );
+        }
         if self.cant_mm.is_some() && self.curve_radius_m.is_none() {
             v.fail(
                 "cant_mm",

@@ -75,7 +75,8 @@ pub struct ConditionInfo {
     pub simulated_s: f64,
     /// Passengers on the car body, kg.
     pub payload_kg: f64,
-    /// Curve radius, m (absent on straight track).
+    /// Curve radius, m: positive for a left-hand curve, negative for a right-hand one (absent on
+    /// straight track).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub curve_radius_m: Option<f64>,
     /// Spacing of the dipped joints in the window, m (absent: none).

@@ -61,6 +61,7 @@ pub struct Condition {
     pub track: TrackSpec,
     pub bearing: BearingSpec,
     pub speed_kmh: f64,
+    /// Signed curve radius, m: + left-hand, − right-hand (`dynamics::coupled::Curve`).
     pub curve_radius_m: Option<f64>,
     pub cant_mm: f64,
     pub payload_kg: f64,

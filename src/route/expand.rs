@@ -49,7 +49,7 @@
 
 use super::condition::{Condition, IrregularityInput, JointInput};
 use super::{sha256_hex, RouteInputs};
-use crate::config::route::RouteSpec;
+use crate::config::route::{CurveHand, RouteSpec};
 use crate::error::Error;
 use crate::excitation::polygon::{HarmonicSpec, PolygonGrowth};
 use sha2::{Digest, Sha256};
@@ -260,16 +260,27 @@ pub fn expand(inputs: &RouteInputs) -> Result<Expansion, Error> {
             }
             _ => vec![(None, 1.0)],
         };
+        // Curve direction variants (signed radius, + left, and weight).
+        let hands: Vec<(Option<f64>, f64)> = match (seg.curve_radius_m, seg.curve_hand) {
+            (None, _) => vec![(None, 1.0)],
+            (Some(r), None | Some(CurveHand::Left)) => vec![(Some(r), 1.0)],
+            (Some(r), Some(CurveHand::Right)) => vec![(Some(-r), 1.0)],
+            (Some(r), Some(CurveHand::Both)) => vec![(Some(r), 0.5), (Some(-r), 0.5)],
+        };
+        let variants: Vec<(Option<JointInput>, f64, Option<f64>)> = variants
+            .iter()
+            .flat_map(|&(j, w)| hands.iter().map(move |&(r, wh)| (j, w * wh, r)))
+            .collect();
         for (li, ls) in r.load_states.iter().enumerate() {
             for (ni, node) in nodes.iter().enumerate() {
-                for (joint, w_joint) in &variants {
+                for (joint, w_joint, curve_radius_m) in &variants {
                     for seed_index in 0..n_seeds {
                         let mut c = Condition {
                             vehicle: inputs.vehicle.value.clone(),
                             track: inputs.track.value.clone(),
                             bearing: inputs.bearing.value.clone(),
                             speed_kmh: seg.speed_kmh,
-                            curve_radius_m: seg.curve_radius_m,
+                            curve_radius_m: *curve_radius_m,
                             cant_mm: seg.cant_mm.unwrap_or(0.0),
                             payload_kg: ls.payload_kg,
                             irregularity: irregularity.clone(),
