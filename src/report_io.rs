@@ -14,9 +14,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp.{}", std::process::id()));
+    let tmp = dir.join(temp_name(&name));
     let write = || -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
+        // create_new: never share a temporary file with another writer.
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
         std::fs::rename(&tmp, path)
@@ -24,6 +28,46 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
     write().map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         Error::io(path, e)
+    })
+}
+
+/// Name of the temporary file for `name`: `.<name>.tmp.<host>.<pid>.<nanos>.<counter>`, unique
+/// across threads, processes and machines sharing a directory (two nodes of a cluster writing
+/// to one network store can have the same pid).
+fn temp_name(name: &str) -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    format!(
+        ".{name}.tmp.{}.{}.{nanos:x}.{n}",
+        host_tag(),
+        std::process::id()
+    )
+}
+
+/// Host name for temporary-file names (letters, digits and '-' only; "host" when unknown).
+fn host_tag() -> &'static str {
+    static TAG: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TAG.get_or_init(|| {
+        let raw = std::fs::read_to_string("/proc/sys/kernel/hostname")
+            .ok()
+            .or_else(|| std::env::var("HOSTNAME").ok())
+            .or_else(|| std::env::var("COMPUTERNAME").ok())
+            .unwrap_or_default();
+        let tag: String = raw
+            .trim()
+            .chars()
+            .filter(|c| c.is_ascii_alphanumeric() || *c == '-')
+            .take(32)
+            .collect();
+        if tag.is_empty() {
+            "host".into()
+        } else {
+            tag
+        }
     })
 }
 
