@@ -9,6 +9,7 @@ pub mod aggregate;
 pub mod cache;
 pub mod condition;
 pub mod execute;
+pub mod shard;
 pub mod expand;
 pub mod sweep;
 
