@@ -4,12 +4,15 @@
 mod bearing;
 mod check;
 mod components;
+mod conditions;
 mod exceedance;
 mod irregularity;
 mod life;
+mod merge;
 mod psd;
 mod rainflow;
 mod run;
+mod run_conditions;
 mod schema;
 mod simulate;
 mod simulate_vehicle;
@@ -63,6 +66,15 @@ pub enum Command {
     /// Route assessment: run a route profile through the coupled dynamics and write the life
     /// report (report.json, report.md, report.html, tables) of all eight axle-box bearings.
     Run(run::RunArgs),
+    /// Sharded runs: enumerate every condition of some routes (and an interval sweep) with id,
+    /// seed and cost estimate into a conditions file, for `run-conditions` and `merge`.
+    Conditions(conditions::ConditionsArgs),
+    /// Simulate one shard of a conditions file into a shared store (Slurm job array or
+    /// Kubernetes Indexed Job task); skips what the store already holds.
+    RunConditions(run_conditions::RunConditionsArgs),
+    /// Check that a store holds every condition of a conditions file (exit 2 naming the missing
+    /// ones) and write each route's report as `run` does.
+    Merge(merge::MergeArgs),
 }
 
 /// Process exit status: 0 ok, 1 a rule failed, 2 bad input or error.
@@ -94,6 +106,9 @@ pub fn main() -> ExitCode {
         Command::Psd(a) => psd::run(a),
         Command::Spectra(a) => spectra::run(a),
         Command::Run(a) => run::run(a),
+        Command::Conditions(a) => conditions::run(a),
+        Command::RunConditions(a) => run_conditions::run(a),
+        Command::Merge(a) => merge::run(a),
     };
     match result {
         Ok(code) => ExitCode::from(code),

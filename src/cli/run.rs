@@ -18,8 +18,9 @@ pub struct RunArgs {
     /// Output directory (default `reports/<route-name>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Cache directory of simulated conditions (one file per condition id).
-    #[arg(long, default_value = ".axlelife-cache")]
+    /// Cache directory of simulated conditions (one file per condition id); `--store` is the
+    /// same (a store populated by `run-conditions` is reused).
+    #[arg(long, visible_alias = "store", default_value = ".axlelife-cache")]
     pub cache_dir: PathBuf,
     /// Simulate every condition again (the cache is neither read nor written).
     #[arg(long)]
@@ -43,10 +44,21 @@ pub struct RunArgs {
 }
 
 /// Progress line on stderr (only when stderr is a terminal): % of simulated time and ETA.
-struct Bar {
-    show: bool,
+pub(crate) struct Bar {
+    pub(crate) show: bool,
     start: Instant,
     last: Mutex<f64>,
+}
+
+impl Bar {
+    /// Shown when stderr is a terminal.
+    pub(crate) fn new() -> Self {
+        Bar {
+            show: std::io::stderr().is_terminal(),
+            start: Instant::now(),
+            last: Mutex::new(-1.0),
+        }
+    }
 }
 
 impl Progress for Bar {
@@ -115,11 +127,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
     } else {
         Some(Cache::open(&a.cache_dir)?)
     };
-    let bar = Bar {
-        show: std::io::stderr().is_terminal(),
-        start: Instant::now(),
-        last: Mutex::new(-1.0),
-    };
+    let bar = Bar::new();
     let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)?;
     if bar.show {
         eprintln!();

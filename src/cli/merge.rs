@@ -1,0 +1,183 @@
+//! `axlelife merge plan.json --store DIR --out DIR` (issue 10): check that a store holds every
+//! condition of a conditions file (exit 2 naming the missing ones otherwise), that no route
+//! changed since `conditions` (input digest), and write each route's report folder
+//! (`OUT/<route name>/`) exactly as `axlelife run` would; only the `timing` block differs (wall
+//! time, conditions simulated vs from the cache, simulated seconds, threads).
+
+use crate::route::cache::{Cache, Lookup};
+use crate::route::condition::ConditionResult;
+use crate::route::execute::ExecutionStats;
+use crate::route::shard::ConditionsFile;
+use crate::{route, Error};
+use clap::Args;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Conditions file written by `axlelife conditions`.
+    pub plan: PathBuf,
+    /// Store directory the shards wrote into.
+    #[arg(long)]
+    pub store: PathBuf,
+    /// Output directory: one report folder per route, `OUT/<route name>/`.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Worker threads of the aggregation (default: available cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Check every report against these rules (default: the conditions file's `--rules`); exit 1
+    /// when an error-severity rule fails.
+    #[arg(long)]
+    pub rules: Option<String>,
+    /// Format of the rule tables on stdout.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: crate::rules::Format,
+}
+
+pub fn run(a: MergeArgs) -> crate::Result<u8> {
+    let start = Instant::now();
+    if let Some(t) = a.threads {
+        let mut v = crate::config::Validator::for_cli();
+        v.at_least("--threads", t as i64, 1);
+        v.finish()?;
+    }
+    let plan = ConditionsFile::read(&a.plan)?;
+    let rules_cli = match &a.rules {
+        Some(r) => Some(crate::rules::load(r)?),
+        None => None,
+    };
+    let store = super::run_conditions::absolute(&a.store)?;
+    let out = super::run_conditions::absolute(&a.out)?;
+    if !store.is_dir() {
+        return Err(Error::Input(vec![crate::error::InputError::new(format!(
+            "--store {}: no such directory",
+            store.display()
+        ))]));
+    }
+    super::run_conditions::enter_plan_dir(&plan)?;
+    let rules = match (rules_cli, &plan.rules) {
+        (Some(r), _) => Some(r),
+        (None, Some(r)) => Some(crate::rules::load(r)?),
+        (None, None) => None,
+    };
+    // Every route as it is now: refuse stale results.
+    let mut inputs = Vec::with_capacity(plan.routes.len());
+    let mut stale = Vec::new();
+    for r in &plan.routes {
+        let i = route::load(&r.route)?;
+        if i.input_digest != r.input_digest {
+            stale.push(crate::error::InputError::new(format!(
+                "route {} ({}) changed since `axlelife conditions` (input digest {} then, {} now); \
+                 its stored results may be stale: run `axlelife conditions` and the shards again",
+                r.name,
+                r.route,
+                &r.input_digest[..16],
+                &i.input_digest[..16]
+            )));
+        }
+        inputs.push(i);
+    }
+    if !stale.is_empty() {
+        return Err(Error::Input(stale));
+    }
+    // Completeness: every condition decodes from the store.
+    let cache = Cache::open(&store)?;
+    let mut results: BTreeMap<String, ConditionResult> = BTreeMap::new();
+    let mut missing = Vec::new();
+    for c in &plan.conditions {
+        match cache.get(&c.id) {
+            Lookup::Hit(r) => {
+                results.insert(c.id.clone(), *r);
+            }
+            Lookup::Miss => missing.push(format!("{} missing", c.id)),
+            Lookup::Corrupt(why) => missing.push(format!("{} corrupt ({why})", c.id)),
+        }
+    }
+    if !missing.is_empty() {
+        eprintln!(
+            "error: the store {} is incomplete: {} of {} conditions are missing or corrupt; run \
+             their shards again (`axlelife run-conditions` skips what is there):",
+            store.display(),
+            missing.len(),
+            plan.conditions.len()
+        );
+        for m in &missing {
+            eprintln!("  {m}");
+        }
+        return Ok(super::EXIT_ERROR);
+    }
+    let leftovers = std::fs::read_dir(&store)
+        .map(|d| {
+            d.filter_map(|e| e.ok())
+                .filter(|e| {
+                    let n = e.file_name().to_string_lossy().into_owned();
+                    n.starts_with('.') && n.contains(".tmp.")
+                })
+                .count()
+        })
+        .unwrap_or(0);
+    if leftovers > 0 {
+        eprintln!(
+            "note: {leftovers} temporary files of interrupted writes in {}; they are never read \
+             and can be deleted when no task runs",
+            store.display()
+        );
+    }
+    let threads = a.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let mut code = super::EXIT_OK;
+    for (r, inputs) in plan.routes.iter().zip(&inputs) {
+        let exp = route::expand::expand(inputs)?;
+        let mut res = Vec::with_capacity(exp.ids.len());
+        for id in &exp.ids {
+            match results.get(id) {
+                Some(x) if r.condition_ids.binary_search(id).is_ok() => res.push(x.clone()),
+                _ => {
+                    return Err(Error::Other(format!(
+                        "route {} now needs condition {id}, which the conditions file does not \
+                         list; run `axlelife conditions` again",
+                        r.name
+                    )))
+                }
+            }
+        }
+        let stats = ExecutionStats {
+            from_cache: res.len(),
+            ..Default::default()
+        };
+        let report = route::aggregate::aggregate(
+            inputs,
+            &exp,
+            &res,
+            &stats,
+            threads,
+            start.elapsed().as_secs_f64(),
+        )?;
+        let dir = out.join(&r.name);
+        crate::report::write_all(&report, &dir)?;
+        let worst = report
+            .bearings
+            .iter()
+            .find(|b| b.id == report.worst_bearing)
+            .ok_or_else(|| Error::Other("no bearing in the report".into()))?;
+        println!(
+            "{}: {} conditions merged; worst bearing {}: L10 = {:.3e} km ({:.1} years); wrote {}/report.json",
+            r.name,
+            exp.conditions.len(),
+            worst.id,
+            worst.l10_km,
+            worst.l10_years,
+            dir.display()
+        );
+        if let Some(set) = &rules {
+            let c = super::check::check_and_print(set, &report, a.format, None)?;
+            code = code.max(c);
+        }
+    }
+    Ok(code)
+}
