@@ -83,7 +83,10 @@ pub fn run(a: ConditionsArgs) -> crate::Result<u8> {
             format!("{n} shards {:.3}", shard::balance(&loads))
         })
         .collect();
-    println!("balance (largest / mean shard cost): {}", balance.join(", "));
+    println!(
+        "balance (largest / mean shard cost): {}",
+        balance.join(", ")
+    );
     println!("wrote {}", a.out.display());
     Ok(super::EXIT_OK)
 }

@@ -59,15 +59,14 @@ pub fn run(a: RunConditionsArgs) -> crate::Result<u8> {
         v.finish()?;
     }
     let plan = ConditionsFile::read(&a.plan)?;
-    let (shard, source) = match Shard::resolve(a.shard.as_deref(), a.shards, |k| {
-        std::env::var(k).ok()
-    })? {
-        Some(s) => s,
-        None => (
-            Shard { index: 0, count: 1 },
-            "no --shard and no scheduler index: every condition".into(),
-        ),
-    };
+    let (shard, source) =
+        match Shard::resolve(a.shard.as_deref(), a.shards, |k| std::env::var(k).ok())? {
+            Some(s) => s,
+            None => (
+                Shard { index: 0, count: 1 },
+                "no --shard and no scheduler index: every condition".into(),
+            ),
+        };
     let store = absolute(&a.store)?;
     enter_plan_dir(&plan)?;
     let costs: Vec<f64> = plan.conditions.iter().map(|c| c.cost_s).collect();

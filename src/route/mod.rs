@@ -9,8 +9,8 @@ pub mod aggregate;
 pub mod cache;
 pub mod condition;
 pub mod execute;
-pub mod shard;
 pub mod expand;
+pub mod shard;
 pub mod sweep;
 
 use crate::config::{self, BearingSpec, Loaded, RouteSpec, TrackSpec, VehicleSpec};

@@ -239,7 +239,11 @@ impl ConditionsFile {
             }
         }
         for r in &f.routes {
-            if let Some(id) = r.condition_ids.iter().find(|id| !seen.contains(id.as_str())) {
+            if let Some(id) = r
+                .condition_ids
+                .iter()
+                .find(|id| !seen.contains(id.as_str()))
+            {
                 return Err(bad(format!(
                     "route {} needs condition {id}, which the file does not list",
                     r.name
@@ -347,22 +351,23 @@ impl Shard {
                     "SLURM_ARRAY_TASK_ID={id} is not on the array's step {step} from {min}"
                 )));
             }
-            let source = format!(
-                "SLURM_ARRAY_TASK_ID={id} (min {min}, step {step}) of {count} array tasks"
-            );
-            return Ok(Some((Shard::new((id - min) / step, count, &source)?, source)));
+            let source =
+                format!("SLURM_ARRAY_TASK_ID={id} (min {min}, step {step}) of {count} array tasks");
+            return Ok(Some((
+                Shard::new((id - min) / step, count, &source)?,
+                source,
+            )));
         }
         if let Some(idx) = int("JOB_COMPLETION_INDEX")? {
-            let count = match flag_count.or(int("AXLELIFE_SHARDS")?) {
-                Some(n) => n,
-                None => {
-                    return Err(shard_error(
+            let count =
+                match flag_count.or(int("AXLELIFE_SHARDS")?) {
+                    Some(n) => n,
+                    None => return Err(shard_error(
                         "JOB_COMPLETION_INDEX is set but the shard count is not: give --shards N \
                          or set AXLELIFE_SHARDS to the Job's completions"
                             .into(),
-                    ))
-                }
-            };
+                    )),
+                };
             let source = format!("JOB_COMPLETION_INDEX={idx} of {count} completions");
             return Ok(Some((Shard::new(idx, count, &source)?, source)));
         }
@@ -438,7 +443,9 @@ mod tests {
     use super::*;
 
     fn ids(n: usize) -> Vec<String> {
-        (0..n).map(|i| format!("{:016x}", i * 7919 % 1000)).collect()
+        (0..n)
+            .map(|i| format!("{:016x}", i * 7919 % 1000))
+            .collect()
     }
 
     #[test]
@@ -471,7 +478,9 @@ mod tests {
             Shard { index: 2, count: 3 }
         );
         for bad in ["3/3", "-1/3", "0/0", "1", "a/b", "1/3/4"] {
-            let e = Shard::resolve(Some(bad), None, none).unwrap_err().to_string();
+            let e = Shard::resolve(Some(bad), None, none)
+                .unwrap_err()
+                .to_string();
             assert!(e.contains("--shard"), "{bad}: {e}");
         }
         let e = Shard::parse("3/3").unwrap_err().to_string();
@@ -499,7 +508,13 @@ mod tests {
         .unwrap()
         .unwrap()
         .0;
-        assert_eq!(s, Shard { index: 9, count: 10 });
+        assert_eq!(
+            s,
+            Shard {
+                index: 9,
+                count: 10
+            }
+        );
         // --array=0-8:2 → ids 0,2,4,6,8 of 5 tasks.
         let s = Shard::resolve(
             None,
