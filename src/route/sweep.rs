@@ -108,10 +108,7 @@ pub fn parse_intervals(text: &str, flag: &str) -> Result<Vec<f64>, Error> {
     v.sort_by(f64::total_cmp);
     v.dedup();
     if v.len() > MAX_INTERVALS {
-        return Err(bad(format!(
-            "{} intervals (at most {MAX_INTERVALS})",
-            v.len()
-        )));
+        return Err(bad(format!("{} intervals (at most {MAX_INTERVALS})", v.len())));
     }
     Ok(v)
 }
@@ -139,9 +136,7 @@ mod tests {
             "", "a..b:1", "10..5:1", "0..10:5", "1..10:0", "1..10:-1", "1..1e9:1", "nan", "5,inf",
             "-5",
         ] {
-            let e = parse_intervals(t, "--intervals-km")
-                .unwrap_err()
-                .to_string();
+            let e = parse_intervals(t, "--intervals-km").unwrap_err().to_string();
             assert!(e.contains("--intervals-km"), "{t}: {e}");
         }
     }
