@@ -1,0 +1,677 @@
+//! Sharded runs (issue 10) end to end on a small route: `conditions`, `run-conditions` in
+//! separate processes (1 and 3 shards, killed and re-run, racing), `merge`, and the Slurm and
+//! Kubernetes examples. Every merged report.json must equal the single `run`'s byte for byte up
+//! to its `timing` block (the last field).
+
+mod common;
+use common::{axlelife_in, write_file};
+use serde_json::Value;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::OnceLock;
+
+const BIN: &str = env!("CARGO_BIN_EXE_axlelife");
+
+/// Two segments × two polygon states = four conditions, 0.2 s simulated each.
+const ROUTE: &str = "name: small-shard\nvehicle: crh-paper\nbearing: tbu-130x240x160\n\
+track: crts2-slab\nseed: 11\n\
+service: {annual_km: 400000, design_life_km: 2000000}\n\
+load_states:\n  - {name: full, payload_kg: 6000, share: 1}\n\
+wheels:\n  reprofiling_interval_km: 100000\n  polygon_grid_km: 100000\n\
+  polygon:\n    - {order: 20, km: [0, 100000], amplitude_mm: [0.005, 0.08]}\n\
+simulation: {window_s: 0.1, settle_s: 0.1, output_rate_hz: 4000}\n\
+segments:\n\
+  - {name: a, length_km: 10, speed_kmh: 250, irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0}}\n\
+  - {name: b, length_km: 5, speed_kmh: 300, irregularity: {spectrum: cn-hsr-ballastless, scale: 1.2}}\n";
+
+struct Fixture {
+    dir: tempfile::TempDir,
+    route: PathBuf,
+    plan: PathBuf,
+    /// report.json of the single-machine `run`.
+    single: String,
+    /// The single run's store.
+    store: PathBuf,
+    ids: Vec<String>,
+}
+
+fn fixture() -> &'static Fixture {
+    static F: OnceLock<Fixture> = OnceLock::new();
+    F.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let route = write_file(dir.path(), "small.yaml", ROUTE);
+        let store = dir.path().join("single-store");
+        let out = dir.path().join("single");
+        let r = axlelife_in(
+            dir.path(),
+            &[
+                "run",
+                "small.yaml",
+                "--out",
+                out.to_str().unwrap(),
+                "--store",
+                store.to_str().unwrap(),
+                "--threads",
+                "2",
+            ],
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        let single = std::fs::read_to_string(out.join("report.json")).unwrap();
+        let plan = dir.path().join("plan.json");
+        let r = axlelife_in(
+            dir.path(),
+            &["conditions", "small.yaml", "--out", "plan.json"],
+        );
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        assert!(r.stdout.contains("balance"), "{}", r.stdout);
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+        let ids: Vec<String> = v["conditions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["id"].as_str().unwrap().to_string())
+            .collect();
+        assert_eq!(ids.len(), 4, "{v}");
+        Fixture {
+            dir,
+            route,
+            plan,
+            single,
+            store,
+            ids,
+        }
+    })
+}
+
+fn run_in(dir: &Path, args: &[&str]) -> common::Run {
+    axlelife_in(dir, args)
+}
+
+/// A new store holding the single run's entries except `skip`.
+fn store_without(name: &str, skip: &[&str]) -> PathBuf {
+    let f = fixture();
+    let s = f.dir.path().join(name);
+    std::fs::create_dir_all(&s).unwrap();
+    for id in &f.ids {
+        if !skip.contains(&id.as_str()) {
+            let file = format!("{id}.json");
+            std::fs::copy(f.store.join(&file), s.join(&file)).unwrap();
+        }
+    }
+    s
+}
+
+/// Merge `store` into a new folder and return the route's report.json.
+fn merge(store: &Path, out: &str) -> String {
+    let f = fixture();
+    let out = f.dir.path().join(out);
+    let r = run_in(
+        f.dir.path(),
+        &[
+            "merge",
+            f.plan.to_str().unwrap(),
+            "--store",
+            store.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(r.code, 0, "stdout {}\nstderr {}", r.stdout, r.stderr);
+    std::fs::read_to_string(out.join("small-shard").join("report.json")).unwrap()
+}
+
+/// Byte identity up to the `timing` block (the report's last field); the timing block of a merge
+/// says every condition came from the store.
+fn assert_same_report(merged: &str) {
+    let single = &fixture().single;
+    let cut = |s: &str| s.find("\"timing\"").expect("a timing block");
+    assert_eq!(
+        &single[..cut(single)],
+        &merged[..cut(merged)],
+        "merged report differs from the single run"
+    );
+    let v: Value = serde_json::from_str(merged).unwrap();
+    let t = &v["timing"];
+    assert_eq!(t["conditions_simulated"], 0);
+    assert_eq!(t["conditions_from_cache"], 4);
+    let keys: BTreeSet<_> = t.as_object().unwrap().keys().cloned().collect();
+    let single_v: Value = serde_json::from_str(single).unwrap();
+    let single_keys: BTreeSet<_> = single_v["timing"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .cloned()
+        .collect();
+    assert_eq!(keys, single_keys);
+    // timing is the last field: nothing after it but its own object.
+    assert!(merged.trim_end().ends_with('}'));
+}
+
+/// Final entries of a store (temporary files excluded), each decoded and checked against its name.
+fn entries(store: &Path) -> Vec<String> {
+    let mut ids = Vec::new();
+    for e in std::fs::read_dir(store).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') {
+            assert!(name.contains(".tmp."), "unexpected file {name}");
+            continue;
+        }
+        let id = name
+            .strip_suffix(".json")
+            .expect("a .json entry")
+            .to_string();
+        let bytes = std::fs::read(store.join(&name)).unwrap();
+        let r = axlelife::route::cache::decode(&bytes)
+            .unwrap_or_else(|e| panic!("entry {name} is corrupt: {e}"));
+        assert_eq!(r.id, id);
+        ids.push(id);
+    }
+    ids.sort();
+    let unique: BTreeSet<_> = ids.iter().collect();
+    assert_eq!(unique.len(), ids.len(), "duplicate entries");
+    ids
+}
+
+fn spawn_shard(store: &Path, shard: &str) -> std::process::Child {
+    let f = fixture();
+    Command::new(BIN)
+        .args([
+            "run-conditions",
+            f.plan.to_str().unwrap(),
+            "--shard",
+            shard,
+            "--store",
+            store.to_str().unwrap(),
+            "--threads",
+            "1",
+        ])
+        .current_dir(f.dir.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+fn finish(c: std::process::Child) -> String {
+    let o = c.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "run-conditions failed: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+#[test]
+fn three_shards_in_separate_processes_merge_to_the_single_run() {
+    let f = fixture();
+    let s3 = f.dir.path().join("store-3");
+    let children: Vec<_> = (0..3)
+        .map(|i| spawn_shard(&s3, &format!("{i}/3")))
+        .collect();
+    let mut total = 0;
+    for (i, c) in children.into_iter().enumerate() {
+        let out = finish(c);
+        assert!(out.contains(&format!("shard {i}/3")), "{out}");
+        let k: usize = out
+            .split(": ")
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .unwrap()
+            .parse()
+            .unwrap();
+        total += k;
+    }
+    assert_eq!(total, 4);
+    assert_eq!(entries(&s3), f.ids);
+    assert_same_report(&merge(&s3, "merged-3"));
+    // A re-run of a finished shard simulates nothing.
+    let out = finish(spawn_shard(&s3, "1/3"));
+    assert!(out.contains(" 0 simulated"), "{out}");
+}
+
+/// One shard (the whole route) in a separate process, killed (SIGKILL) mid-run and re-run.
+#[test]
+fn one_shard_killed_mid_run_and_rerun_completes_the_store() {
+    let f = fixture();
+    let store = f.dir.path().join("store-1");
+    let mut child = spawn_shard(&store, "0/1");
+    // Kill it after its first entry (the next one is then being simulated), or when done.
+    let t0 = std::time::Instant::now();
+    loop {
+        if (store.is_dir() && !entries(&store).is_empty())
+            || child.try_wait().unwrap().is_some()
+            || t0.elapsed().as_secs() > 300
+        {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    // Whatever is there decodes; nothing half-written sits under a final name.
+    let after_kill = entries(&store);
+    assert!(
+        !after_kill.is_empty() && after_kill.len() <= 4,
+        "{after_kill:?}"
+    );
+    let out = finish(spawn_shard(&store, "0/1"));
+    assert!(out.contains("shard 0/1"), "{out}");
+    assert!(
+        out.contains(&format!("{} already in", after_kill.len())),
+        "the re-run skips what the killed run stored: {out}"
+    );
+    assert_eq!(entries(&store), f.ids);
+    assert_same_report(&merge(&store, "merged-1"));
+}
+
+#[test]
+fn two_tasks_racing_on_one_condition_leave_one_valid_entry() {
+    let f = fixture();
+    let store = store_without("store-race", &[&f.ids[1]]);
+    let a = spawn_shard(&store, "0/1");
+    let b = spawn_shard(&store, "0/1");
+    let (oa, ob) = (finish(a), finish(b));
+    assert!(oa.contains("shard 0/1") && ob.contains("shard 0/1"));
+    assert_eq!(entries(&store), f.ids);
+    // Both renamed complete files: no temporary file is left.
+    let temps = std::fs::read_dir(&store)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with('.')
+        })
+        .count();
+    assert_eq!(temps, 0);
+    assert_same_report(&merge(&store, "merged-race"));
+}
+
+#[test]
+fn merge_names_missing_and_corrupt_conditions_and_exits_2() {
+    let f = fixture();
+    let store = store_without("store-partial", &[&f.ids[3]]);
+    let bad = store.join(format!("{}.json", f.ids[0]));
+    let mut bytes = std::fs::read(&bad).unwrap();
+    let n = bytes.len();
+    bytes.truncate(n / 2);
+    std::fs::write(&bad, bytes).unwrap();
+    let r = run_in(
+        f.dir.path(),
+        &[
+            "merge",
+            "plan.json",
+            "--store",
+            store.to_str().unwrap(),
+            "--out",
+            "merged-partial",
+        ],
+    );
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains(&format!("{} missing", f.ids[3])),
+        "{}",
+        r.stderr
+    );
+    assert!(
+        r.stderr.contains(&format!("{} corrupt", f.ids[0])),
+        "{}",
+        r.stderr
+    );
+    assert!(r.stderr.contains("2 of 4"), "{}", r.stderr);
+    for id in [&f.ids[1], &f.ids[2]] {
+        assert!(!r.stderr.contains(id.as_str()), "{}", r.stderr);
+    }
+    assert!(!f.dir.path().join("merged-partial").exists());
+    // An empty or absent store.
+    let r = run_in(
+        f.dir.path(),
+        &[
+            "merge",
+            "plan.json",
+            "--store",
+            "no-such-store",
+            "--out",
+            "x",
+        ],
+    );
+    r.bad_input(&["no-such-store"]);
+}
+
+#[test]
+fn merge_refuses_a_route_changed_since_conditions() {
+    let f = fixture();
+    let d = tempfile::tempdir().unwrap();
+    write_file(d.path(), "small.yaml", ROUTE);
+    let r = run_in(
+        d.path(),
+        &["conditions", "small.yaml", "--out", "plan.json"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    write_file(
+        d.path(),
+        "small.yaml",
+        &ROUTE.replace("seed: 11", "seed: 12"),
+    );
+    let r = run_in(
+        d.path(),
+        &[
+            "merge",
+            "plan.json",
+            "--store",
+            f.store.to_str().unwrap(),
+            "--out",
+            "out",
+        ],
+    );
+    r.bad_input(&["small-shard", "changed since", "input digest"]);
+}
+
+#[test]
+fn shards_from_flags_and_scheduler_environment() {
+    let f = fixture();
+    let dry = |args: &[&str], env: &[(&str, &str)]| {
+        let mut c = Command::new(BIN);
+        c.args(["run-conditions", "plan.json", "--store", "dry", "--dry-run"])
+            .args(args)
+            .current_dir(f.dir.path());
+        for k in [
+            "SLURM_ARRAY_TASK_ID",
+            "SLURM_ARRAY_TASK_MIN",
+            "SLURM_ARRAY_TASK_STEP",
+            "SLURM_ARRAY_TASK_COUNT",
+            "JOB_COMPLETION_INDEX",
+            "AXLELIFE_SHARDS",
+        ] {
+            c.env_remove(k);
+        }
+        c.envs(env.iter().copied());
+        let o = c.output().unwrap();
+        (
+            o.status.code().unwrap(),
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    // The three shards of 3 partition the conditions.
+    let mut seen = Vec::new();
+    for i in 0..3 {
+        let (code, out, err) = dry(&["--shard", &format!("{i}/3")], &[]);
+        assert_eq!(code, 0, "{err}");
+        seen.extend(
+            out.lines()
+                .skip(1)
+                .map(|l| l.split(' ').next().unwrap().to_string()),
+        );
+    }
+    seen.sort();
+    assert_eq!(seen, f.ids);
+    // Slurm --array=1-3: task 3 is shard 2/3.
+    let (code, out, err) = dry(
+        &[],
+        &[
+            ("SLURM_ARRAY_TASK_ID", "3"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("shard 2/3 (SLURM_ARRAY_TASK_ID=3"), "{out}");
+    // Kubernetes Indexed Job.
+    let (code, out, _) = dry(
+        &[],
+        &[("JOB_COMPLETION_INDEX", "1"), ("AXLELIFE_SHARDS", "2")],
+    );
+    assert_eq!(code, 0);
+    assert!(
+        out.starts_with("shard 1/2 (JOB_COMPLETION_INDEX=1"),
+        "{out}"
+    );
+    let (code, out, _) = dry(&["--shards", "4"], &[("JOB_COMPLETION_INDEX", "3")]);
+    assert_eq!(code, 0);
+    assert!(out.starts_with("shard 3/4"), "{out}");
+    // No shard at all: every condition.
+    let (code, out, _) = dry(&[], &[]);
+    assert_eq!(code, 0);
+    assert!(
+        out.starts_with("shard 0/1") && out.contains("4 of 4"),
+        "{out}"
+    );
+    // Bad shards: exit 2 with the allowed range.
+    for (args, env, want) in [
+        (vec!["--shard", "3/3"], vec![], "0..=2"),
+        (vec!["--shard", "0/0"], vec![], "1..="),
+        (vec!["--shard", "x"], vec![], "I/N"),
+        (
+            vec![],
+            vec![
+                ("SLURM_ARRAY_TASK_ID", "4"),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ],
+            "0..=3",
+        ),
+        (
+            vec![],
+            vec![("JOB_COMPLETION_INDEX", "0")],
+            "AXLELIFE_SHARDS",
+        ),
+    ] {
+        let (code, _, err) = dry(&args, &env);
+        assert_eq!(code, 2, "{args:?} {env:?}: {err}");
+        assert!(err.contains(want), "{args:?} {env:?}: {err}");
+    }
+}
+
+#[test]
+fn conditions_file_format_sweep_and_wrong_kinds() {
+    let f = fixture();
+    let text = std::fs::read_to_string(&f.plan).unwrap();
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["kind"], "axlelife-conditions");
+    assert_eq!(v["schema_version"], 1);
+    assert_eq!(v["tool_version"], env!("CARGO_PKG_VERSION"));
+    let route = &v["routes"][0];
+    assert_eq!(route["name"], "small-shard");
+    assert_eq!(route["input_digest"].as_str().unwrap().len(), 64);
+    assert!(route["intervals_km"].is_null());
+    for c in v["conditions"].as_array().unwrap() {
+        // (0.1 + 0.1) s at the nominal 3.94e-5 s step.
+        assert_eq!(c["steps"], 5077);
+        assert!((c["cost_s"].as_f64().unwrap() - 5077.0 / 28100.0).abs() < 1e-12);
+        assert_eq!(c["seed"], c["condition"]["seed"]);
+    }
+    // Deterministic: the same bytes again.
+    let r = run_in(
+        f.dir.path(),
+        &["conditions", "small.yaml", "--out", "again.json"],
+    );
+    assert_eq!(r.code, 0);
+    assert_eq!(
+        std::fs::read_to_string(f.dir.path().join("again.json")).unwrap(),
+        text
+    );
+    // A sweep records its intervals and adds the conditions they need.
+    let r = run_in(
+        f.dir.path(),
+        &[
+            "conditions",
+            f.route.to_str().unwrap(),
+            "--intervals-km",
+            "50000..150000:50000",
+            "--out",
+            "sweep.json",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(f.dir.path().join("sweep.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        s["routes"][0]["intervals_km"],
+        serde_json::json!([50000.0, 100000.0, 150000.0])
+    );
+    let sweep_ids: BTreeSet<String> = s["routes"][0]["condition_ids"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap().to_string())
+        .collect();
+    assert!(f.ids.iter().all(|id| sweep_ids.contains(id)));
+    // The same route twice is refused (one report folder per route name).
+    run_in(
+        f.dir.path(),
+        &[
+            "conditions",
+            "small.yaml",
+            "small.yaml",
+            "--out",
+            "twice.json",
+        ],
+    )
+    .bad_input(&["small-shard"]);
+    // Readers reject other JSON files with a clear message: a report, a maintenance plan.
+    write_file(
+        f.dir.path(),
+        "maintenance.json",
+        "{\"kind\": \"axlelife-maintenance-plan\", \"schema_version\": 1}",
+    );
+    for (file, frag) in [
+        ("maintenance.json", "\"axlelife-maintenance-plan\""),
+        ("single/report.json", "missing"),
+    ] {
+        run_in(
+            f.dir.path(),
+            &["merge", file, "--store", "single-store", "--out", "x"],
+        )
+        .bad_input(&["not a conditions file", frag]);
+        run_in(
+            f.dir.path(),
+            &["run-conditions", file, "--store", "x", "--dry-run"],
+        )
+        .bad_input(&["not a conditions file"]);
+    }
+    // An edited condition no longer matches its id.
+    let edited = text.replacen("\"speed_kmh\": 250.0", "\"speed_kmh\": 251.0", 1);
+    assert_ne!(edited, text);
+    write_file(f.dir.path(), "edited.json", &edited);
+    run_in(
+        f.dir.path(),
+        &["run-conditions", "edited.json", "--store", "x", "--dry-run"],
+    )
+    .bad_input(&["does not match its content"]);
+}
+
+#[test]
+fn reference_route_enumerates_108_conditions_without_simulating() {
+    let d = tempfile::tempdir().unwrap();
+    let route = Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/routes/reference-hsr.yaml");
+    let r = run_in(
+        d.path(),
+        &["conditions", route.to_str().unwrap(), "--out", "plan.json"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("108 distinct conditions"), "{}", r.stdout);
+    assert!(r.stdout.contains("3 shards 1.000"), "{}", r.stdout);
+}
+
+#[test]
+fn slurm_script_runs_with_array_variables_set_by_hand() {
+    let f = fixture();
+    let store = store_without("store-slurm", &[&f.ids[2]]);
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/slurm");
+    let bash = |script: &str, env: &[(&str, &str)]| {
+        let mut c = Command::new("bash");
+        c.arg(examples.join(script))
+            .current_dir(f.dir.path())
+            .env("AXLELIFE", BIN)
+            .env("PLAN", "plan.json")
+            .env("STORE", store.to_str().unwrap())
+            .env("OUT", "slurm-reports")
+            .env("SLURM_CPUS_PER_TASK", "1")
+            .env_remove("SLURM_ARRAY_TASK_ID")
+            .env_remove("SLURM_ARRAY_TASK_COUNT")
+            .env_remove("SLURM_ARRAY_TASK_MIN")
+            .env_remove("SLURM_ARRAY_TASK_STEP");
+        c.envs(env.iter().copied());
+        c.output().unwrap()
+    };
+    // Without the array variables the script refuses to run.
+    let o = bash("axlelife-array.sbatch", &[]);
+    assert!(!o.status.success());
+    // --array=1-3.
+    let mut total = 0;
+    for task in ["1", "2", "3"] {
+        let o = bash(
+            "axlelife-array.sbatch",
+            &[
+                ("SLURM_ARRAY_TASK_ID", task),
+                ("SLURM_ARRAY_TASK_MIN", "1"),
+                ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ],
+        );
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(
+            o.status.success(),
+            "{out}{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let shard = task.parse::<usize>().unwrap() - 1;
+        assert!(out.contains(&format!("shard {shard}/3")), "{out}");
+        if out.contains("1 simulated") {
+            total += 1;
+        }
+    }
+    assert_eq!(total, 1, "exactly one task simulates the missing condition");
+    let o = bash("merge.sbatch", &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let merged =
+        std::fs::read_to_string(f.dir.path().join("slurm-reports/small-shard/report.json"))
+            .unwrap();
+    assert_same_report(&merged);
+}
+
+#[test]
+fn kubernetes_manifest_parses_with_the_expected_kinds() {
+    use serde::Deserialize;
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/kubernetes/indexed-job.yaml");
+    let text = std::fs::read_to_string(p).unwrap();
+    let docs: Vec<serde_yaml::Value> = serde_yaml::Deserializer::from_str(&text)
+        .map(|d| serde_yaml::Value::deserialize(d).unwrap())
+        .collect();
+    let kinds: Vec<&str> = docs.iter().map(|d| d["kind"].as_str().unwrap()).collect();
+    assert_eq!(kinds, ["PersistentVolumeClaim", "Job", "Job"]);
+    let pvc = docs[0]["metadata"]["name"].as_str().unwrap();
+    let (shards, merge) = (&docs[1]["spec"], &docs[2]["spec"]);
+    assert_eq!(shards["completionMode"].as_str(), Some("Indexed"));
+    let completions = shards["completions"].as_u64().unwrap();
+    let pod = &shards["template"]["spec"];
+    let c = &pod["containers"][0];
+    let cmd: Vec<&str> = c["command"]
+        .as_sequence()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect();
+    assert_eq!(&cmd[..3], ["axlelife", "run-conditions", "plan.json"]);
+    let env = c["env"].as_sequence().unwrap();
+    let n = env
+        .iter()
+        .find(|e| e["name"].as_str() == Some("AXLELIFE_SHARDS"))
+        .unwrap()["value"]
+        .as_str()
+        .unwrap();
+    assert_eq!(n.parse::<u64>().unwrap(), completions);
+    for spec in [shards, merge] {
+        let vol = &spec["template"]["spec"]["volumes"][0];
+        assert_eq!(
+            vol["persistentVolumeClaim"]["claimName"].as_str(),
+            Some(pvc)
+        );
+    }
+    let mcmd = merge["template"]["spec"]["containers"][0]["command"]
+        .as_sequence()
+        .unwrap();
+    assert_eq!(mcmd[1].as_str(), Some("merge"));
+    assert_eq!(merge["suspend"].as_bool(), Some(true));
+}
