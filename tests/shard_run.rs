@@ -14,16 +14,24 @@ use std::sync::OnceLock;
 const BIN: &str = env!("CARGO_BIN_EXE_axlelife");
 
 /// Two segments × two polygon states = four conditions, 0.2 s simulated each.
-const ROUTE: &str = "name: small-shard\nvehicle: crh-paper\nbearing: tbu-130x240x160\n\
-track: crts2-slab\nseed: 11\n\
-service: {annual_km: 400000, design_life_km: 2000000}\n\
-load_states:\n  - {name: full, payload_kg: 6000, share: 1}\n\
-wheels:\n  reprofiling_interval_km: 100000\n  polygon_grid_km: 100000\n\
-  polygon:\n    - {order: 20, km: [0, 100000], amplitude_mm: [0.005, 0.08]}\n\
-simulation: {window_s: 0.1, settle_s: 0.1, output_rate_hz: 4000}\n\
-segments:\n\
-  - {name: a, length_km: 10, speed_kmh: 250, irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0}}\n\
-  - {name: b, length_km: 5, speed_kmh: 300, irregularity: {spectrum: cn-hsr-ballastless, scale: 1.2}}\n";
+const ROUTE: &str = r#"name: small-shard
+vehicle: crh-paper
+bearing: tbu-130x240x160
+track: crts2-slab
+seed: 11
+service: {annual_km: 400000, design_life_km: 2000000}
+load_states:
+  - {name: full, payload_kg: 6000, share: 1}
+wheels:
+  reprofiling_interval_km: 100000
+  polygon_grid_km: 100000
+  polygon:
+    - {order: 20, km: [0, 100000], amplitude_mm: [0.005, 0.08]}
+simulation: {window_s: 0.1, settle_s: 0.1, output_rate_hz: 4000}
+segments:
+  - {name: a, length_km: 10, speed_kmh: 250, irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0}}
+  - {name: b, length_km: 5, speed_kmh: 300, irregularity: {spectrum: cn-hsr-ballastless, scale: 1.2}}
+"#;
 
 struct Fixture {
     dir: tempfile::TempDir,
