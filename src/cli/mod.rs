@@ -4,13 +4,16 @@
 mod bearing;
 mod check;
 mod components;
+mod conditions;
 mod exceedance;
 mod irregularity;
 mod life;
+mod merge;
 mod plan;
 mod psd;
 mod rainflow;
 mod run;
+mod run_conditions;
 mod schema;
 mod simulate;
 mod simulate_vehicle;
@@ -67,6 +70,15 @@ pub enum Command {
     /// Maintenance planning: sweep the wheel reprofiling interval, check every interval against
     /// the rules and recommend the longest one that passes (plan.json, plan.md, plan.html).
     Plan(plan::PlanArgs),
+    /// Sharded runs: enumerate every condition of some routes (and an interval sweep) with id,
+    /// seed and cost estimate into a conditions file, for `run-conditions` and `merge`.
+    Conditions(conditions::ConditionsArgs),
+    /// Simulate one shard of a conditions file into a shared store (Slurm job array or
+    /// Kubernetes Indexed Job task); skips what the store already holds.
+    RunConditions(run_conditions::RunConditionsArgs),
+    /// Check that a store holds every condition of a conditions file (exit 2 naming the missing
+    /// ones) and write each route's report as `run` does.
+    Merge(merge::MergeArgs),
 }
 
 /// Process exit status: 0 ok, 1 a rule failed, 2 bad input or error.
@@ -118,6 +130,9 @@ pub fn main() -> ExitCode {
         Command::Spectra(a) => spectra::run(a),
         Command::Run(a) => run::run(a),
         Command::Plan(a) => plan::run(a),
+        Command::Conditions(a) => conditions::run(a),
+        Command::RunConditions(a) => run_conditions::run(a),
+        Command::Merge(a) => merge::run(a),
     };
     match result {
         Ok(code) => ExitCode::from(code),

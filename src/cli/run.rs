@@ -18,8 +18,9 @@ pub struct RunArgs {
     /// Output directory (default `reports/<route-name>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Cache directory of simulated conditions (one file per condition id).
-    #[arg(long, default_value = ".axlelife-cache")]
+    /// Cache directory of simulated conditions (one file per condition id); `--store` is the
+    /// same (a store populated by `run-conditions` is reused).
+    #[arg(long, visible_alias = "store", default_value = ".axlelife-cache")]
     pub cache_dir: PathBuf,
     /// Simulate every condition again (the cache is neither read nor written).
     #[arg(long)]
