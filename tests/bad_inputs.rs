@@ -585,6 +585,13 @@ fn cases() -> Vec<Case> {
             &["u.csv"],
         ),
         raw(
+            "user spectrum: PSD overflows in its unit",
+            "u.csv",
+            "spatial_frequency_per_m,vertical_m2_per_inv_m\n0.01,1e305\n0.1,1e300\n",
+            SPECTRUM,
+            &["u.csv:2:", "vertical_m2_per_inv_m", "1e305", "overflows"],
+        ),
+        raw(
             "user spectrum: wrong columns",
             "u.csv",
             "f,s\n0.01,1\n0.1,0.5\n",
@@ -606,6 +613,9 @@ fn cases() -> Vec<Case> {
             &["l.csv"],
         ),
     ];
+    k.extend(route_cases());
+    k.extend(rules_cases());
+    k.extend(report_cases());
     // The vehicle cases need a case file that points at the broken vehicle.
     for case in k.iter_mut() {
         if case.file == "v.yaml" {
@@ -613,6 +623,521 @@ fn cases() -> Vec<Case> {
         }
     }
     k
+}
+
+/// `run --dry-run` reads and checks the route, its components and referenced files, and stops.
+const ROUTE: &[&str] = &[
+    "run",
+    "{f}",
+    "--dry-run",
+    "--out",
+    "out",
+    "--cache-dir",
+    "cache",
+];
+/// Rules are read before the report, so the report need not exist.
+const RULES: &[&str] = &["check", "--rules", "{f}", "report.json"];
+const REPORT: &[&str] = &["check", "--rules", "multiple-unit-guideline", "{f}"];
+
+/// `text` with everything from the line starting with `key:` on replaced by `tail`.
+fn cut_from(text: &str, key: &str, tail: &str) -> String {
+    let i = text
+        .find(&format!("\n{key}:"))
+        .unwrap_or_else(|| panic!("no `{key}:` line"));
+    format!("{}\n{tail}", &text[..i])
+}
+
+/// `text` without its lines starting with `key:` (at any indentation).
+fn drop_line(text: &str, key: &str) -> String {
+    let out: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with(&format!("{key}:")))
+        .collect();
+    assert!(out.len() < text.lines().count(), "no `{key}:` line");
+    out.join("\n") + "\n"
+}
+
+fn route_cases() -> Vec<Case> {
+    let r = builtin("profiles/routes/reference-hsr.yaml");
+    let f = "r.yaml";
+    vec![
+        raw("route: empty file", f, "", ROUTE, &["r.yaml", "empty"]),
+        raw(
+            "route: invalid YAML syntax",
+            f,
+            "name: x\nsegments: [{name: a\n",
+            ROUTE,
+            &["r.yaml:"],
+        ),
+        raw(
+            "route: a list instead of a mapping",
+            f,
+            "- reference-hsr\n",
+            ROUTE,
+            &["r.yaml:"],
+        ),
+        yaml_field(
+            "route: wrong type speed",
+            f,
+            &r,
+            "speed_kmh",
+            "fast",
+            ROUTE,
+            &["fast"],
+        ),
+        yaml_field(
+            "route: NaN speed",
+            f,
+            &r,
+            "speed_kmh",
+            ".nan",
+            ROUTE,
+            &["segments[0].speed_kmh", "NaN", "finite"],
+        ),
+        yaml_field(
+            "route: infinite speed",
+            f,
+            &r,
+            "speed_kmh",
+            ".inf",
+            ROUTE,
+            &["segments[0].speed_kmh", "finite"],
+        ),
+        yaml_field(
+            "route: huge speed",
+            f,
+            &r,
+            "speed_kmh",
+            "3500",
+            ROUTE,
+            &["segments[0].speed_kmh", "3500", "(0, 450] km/h"],
+        ),
+        yaml_field(
+            "route: negative length",
+            f,
+            &r,
+            "length_km",
+            "-25",
+            ROUTE,
+            &["segments[0].length_km", "-25", "(0, 1e5] km"],
+        ),
+        yaml_field(
+            "route: zero length",
+            f,
+            &r,
+            "length_km",
+            "0",
+            ROUTE,
+            &["segments[0].length_km", "(0, 1e5] km"],
+        ),
+        yaml_field(
+            "route: unit hint (segment length in metres)",
+            f,
+            &r,
+            "length_km",
+            "250000",
+            ROUTE,
+            &["segments[0].length_km", "250000", "(0, 1e5] km", "metres"],
+        ),
+        yaml_field(
+            "route: unit hint (curve radius in km)",
+            f,
+            &r,
+            "curve_radius_m",
+            "5.5",
+            ROUTE,
+            &["segments[0].curve_radius_m", "5.5", "[150, 1000000]", "km"],
+        ),
+        yaml_field(
+            "route: unit hint (annual mileage in metres)",
+            f,
+            &r,
+            "annual_km",
+            "5.0e8",
+            ROUTE,
+            &["service.annual_km", "(0, 5e6] km", "metres"],
+        ),
+        yaml_field(
+            "route: cant beyond 200 mm",
+            f,
+            &r,
+            "cant_mm",
+            "250",
+            ROUTE,
+            &["segments[0].cant_mm", "250", "[0, 200]"],
+        ),
+        yaml_field(
+            "route: reliability below 90 %",
+            f,
+            &r,
+            "reliability_pct",
+            "50",
+            ROUTE,
+            &["reliability_pct", "50", "[90, 99.95]"],
+        ),
+        yaml_field(
+            "route: zero window",
+            f,
+            &r,
+            "window_s",
+            "0",
+            ROUTE,
+            &["simulation.window_s", "[0.01, 60]"],
+        ),
+        raw(
+            "route: huge time step",
+            f,
+            &r.replace(
+                "  seeds_per_condition: 1",
+                "  seeds_per_condition: 1\n  time_step_s: 0.5",
+            ),
+            ROUTE,
+            &[
+                "r.yaml:",
+                "simulation.time_step_s",
+                "0.5",
+                "[0.0000001, 0.001]",
+            ],
+        ),
+        yaml_field(
+            "route: unknown spectrum",
+            f,
+            &r,
+            "irregularity",
+            "{spectrum: cn-hsr-ballast, scale: 1.0}",
+            ROUTE,
+            &["segments[0].irregularity.spectrum", "cn-hsr-ballastless"],
+        ),
+        yaml_field(
+            "route: negative spectrum scale",
+            f,
+            &r,
+            "irregularity",
+            "{spectrum: cn-hsr-ballastless, scale: -1}",
+            ROUTE,
+            &["segments[0].irregularity.scale", "[0, 10]"],
+        ),
+        yaml_field(
+            "route: missing spectrum CSV",
+            f,
+            &r,
+            "irregularity",
+            "{spectrum: no-such-spectrum.csv}",
+            ROUTE,
+            &[
+                "segments[0].irregularity.spectrum",
+                "no-such-spectrum.csv",
+                "cannot read",
+            ],
+        ),
+        yaml_field(
+            "route: missing measured profile",
+            f,
+            &r,
+            "irregularity",
+            "{measured_file: no-such-profile.csv}",
+            ROUTE,
+            &["segments[0].irregularity.measured_file", "cannot read"],
+        ),
+        yaml_field(
+            "route: unknown vehicle",
+            f,
+            &r,
+            "vehicle",
+            "crh-unknown",
+            ROUTE,
+            &["vehicle", "crh-unknown", "crh-paper"],
+        ),
+        raw(
+            "route: unknown field",
+            f,
+            &r.replace(
+                "    speed_kmh: 250\n",
+                "    speed_kmh: 250\n    sped_kmh: 250\n",
+            ),
+            ROUTE,
+            &["r.yaml:", "sped_kmh", "speed_kmh"],
+        ),
+        raw(
+            "route: missing required field",
+            f,
+            &drop_line(&r, "vehicle"),
+            ROUTE,
+            &["r.yaml", "missing field `vehicle`"],
+        ),
+        raw(
+            "route: segment without speed",
+            f,
+            &r.replacen("    speed_kmh: 250\n", "", 1),
+            ROUTE,
+            &["r.yaml:", "missing field `speed_kmh`"],
+        ),
+        raw(
+            "route: no segments",
+            f,
+            &cut_from(&r, "segments", "segments: []\n"),
+            ROUTE,
+            &["r.yaml:", "`segments`", "at least one segment"],
+        ),
+        raw(
+            "route: load-state shares sum to 0",
+            f,
+            &r.replace("share: 0.6", "share: 0")
+                .replace("share: 0.4", "share: 0"),
+            ROUTE,
+            &["r.yaml:", "load_states", "sum to 0"],
+        ),
+        raw(
+            "route: negative load-state share",
+            f,
+            &r.replace("share: 0.4", "share: -0.4"),
+            ROUTE,
+            &["r.yaml:", "load_states[1].share", "-0.4", "[0, 1000000]"],
+        ),
+        raw(
+            "route: design life in km and in years",
+            f,
+            &r.replace(
+                "  design_life_km: 2400000",
+                "  design_life_km: 2400000\n  design_life_years: 5",
+            ),
+            ROUTE,
+            &["r.yaml:", "design_life_km", "exactly one"],
+        ),
+        raw(
+            "route: polygon km not increasing",
+            f,
+            &r.replacen("km: [0, 50000, 100000", "km: [0, 50000, 40000", 1),
+            ROUTE,
+            &[
+                "r.yaml:",
+                "wheels.polygon[0].km[2]",
+                "40000",
+                "increase strictly",
+            ],
+        ),
+        raw(
+            "route: polygon table lengths differ",
+            f,
+            &r.replacen("amplitude_mm: [0.003, 0.010, ", "amplitude_mm: [", 1),
+            ROUTE,
+            &["r.yaml:", "wheels.polygon[0].km", "as many as amplitude_mm"],
+        ),
+        raw(
+            "route: polygon amplitude in µm",
+            f,
+            &r.replacen("0.080]", "80]", 1),
+            ROUTE,
+            &[
+                "r.yaml:",
+                "wheels.polygon[0].amplitude_mm[4]",
+                "80",
+                "[0, 5]",
+            ],
+        ),
+        raw(
+            "route: duplicate segment name",
+            f,
+            &r.replace("name: plain-south", "name: plain-north"),
+            ROUTE,
+            &["r.yaml:", "segments[3].name", "duplicate"],
+        ),
+        yaml_field(
+            "route: polygon grid too fine",
+            f,
+            &r,
+            "polygon_grid_km",
+            "500",
+            ROUTE,
+            &["wheels.polygon_grid_km", "200 polygon states"],
+        ),
+    ]
+}
+
+fn rules_cases() -> Vec<Case> {
+    let g = builtin("rules/multiple-unit-guideline.yaml");
+    let f = "rules.yaml";
+    vec![
+        raw("rules: empty file", f, "", RULES, &["rules.yaml", "empty"]),
+        raw(
+            "rules: invalid YAML syntax",
+            f,
+            "version: 1\nrules: [{id: a\n",
+            RULES,
+            &["rules.yaml:"],
+        ),
+        raw(
+            "rules: a list instead of a mapping",
+            f,
+            "- id: a\n",
+            RULES,
+            &["rules.yaml:"],
+        ),
+        yaml_field(
+            "rules: wrong type limit",
+            f,
+            &g,
+            "min",
+            "lots",
+            RULES,
+            &["lots"],
+        ),
+        yaml_field(
+            "rules: NaN limit",
+            f,
+            &g,
+            "min",
+            ".nan",
+            RULES,
+            &["rules[0].min", "finite"],
+        ),
+        yaml_field(
+            "rules: infinite limit",
+            f,
+            &g,
+            "max",
+            ".inf",
+            RULES,
+            &["rules[2].max", "finite"],
+        ),
+        yaml_field(
+            "rules: reliability above 99.95 %",
+            f,
+            &g,
+            "reliability_pct",
+            "150",
+            RULES,
+            &["rules[1].reliability_pct", "150", "[90, 99.95]"],
+        ),
+        yaml_field(
+            "rules: unknown metric",
+            f,
+            &g,
+            "metric",
+            "l10_miles",
+            RULES,
+            &["l10_miles", "l10_km"],
+        ),
+        yaml_field(
+            "rules: unknown scope",
+            f,
+            &g,
+            "scope",
+            "all_bearings",
+            RULES,
+            &["rules[0].scope", "all_bearings", "each_bearing"],
+        ),
+        yaml_field(
+            "rules: version as text",
+            f,
+            &g,
+            "version",
+            "one",
+            RULES,
+            &["one"],
+        ),
+        yaml_field(
+            "rules: newer version",
+            f,
+            &g,
+            "version",
+            "7",
+            RULES,
+            &["version 7 not supported", "reads 1"],
+        ),
+        raw(
+            "rules: unknown field",
+            f,
+            &g.replacen("    scope: each_bearing\n", "    scope: each_bearing\n    colour: red\n", 1),
+            RULES,
+            &["rules.yaml:", "colour"],
+        ),
+        raw(
+            "rules: missing source",
+            f,
+            "version: 1\nrules:\n  - id: a\n    description: d\n    metric: l10_km\n    \
+             scope: each_bearing\n    min: 1\n",
+            RULES,
+            &["rules.yaml:3:", "missing field `source`"],
+        ),
+        raw(
+            "rules: missing rules",
+            f,
+            "version: 1\nname: x\n",
+            RULES,
+            &["rules.yaml", "missing field `rules`"],
+        ),
+        raw(
+            "rules: zero exceedance level",
+            f,
+            "version: 1\nrules:\n  - id: a\n    description: d\n    metric: exceedance_cycles\n    \
+             scope: each_row\n    level_kn: 0\n    per: 1000_km\n    max: 10\n    source: s\n",
+            RULES,
+            &["rules.yaml:7:", "rules[0].level_kn", "> 0"],
+        ),
+    ]
+}
+
+fn report_cases() -> Vec<Case> {
+    let f = "report.json";
+    vec![
+        raw(
+            "report: empty file",
+            f,
+            "",
+            REPORT,
+            &["report.json", "empty"],
+        ),
+        raw(
+            "report: truncated",
+            f,
+            "{\n  \"schema_version\": 1,\n  \"tool\": {\n    \"name\": \"axl",
+            REPORT,
+            &["report.json:4:", "not a valid report"],
+        ),
+        raw(
+            "report: wrong schema_version",
+            f,
+            "{\n  \"schema_version\": 3,\n  \"tool\": {}\n}\n",
+            REPORT,
+            &["report.json:2:", "schema_version", "3", "reads 1"],
+        ),
+        raw(
+            "report: schema_version as text",
+            f,
+            "{\n  \"schema_version\": \"1\",\n  \"tool\": {}\n}\n",
+            REPORT,
+            &["report.json:2:", "schema_version", "reads 1"],
+        ),
+        raw(
+            "report: no schema_version",
+            f,
+            "{\n  \"tool\": {}\n}\n",
+            REPORT,
+            &["report.json", "schema_version"],
+        ),
+        raw(
+            "report: wrong type",
+            f,
+            "{\n  \"schema_version\": 1,\n  \"tool\": \"axlelife\"\n}\n",
+            REPORT,
+            &["report.json:3:", "`tool`", "invalid type"],
+        ),
+        raw(
+            "report: an array",
+            f,
+            "[1, 2, 3]\n",
+            REPORT,
+            &["report.json:1:", "not a report", "JSON object"],
+        ),
+        raw(
+            "report: NaN literal",
+            f,
+            "{\n  \"schema_version\": 1,\n  \"route\": {\"length_km\": NaN}\n}\n",
+            REPORT,
+            &["report.json:3:", "not a valid report"],
+        ),
+    ]
 }
 
 #[test]

@@ -258,12 +258,20 @@ impl Validate for RouteSpec {
         v.nested("service", |v| {
             let s = &self.service;
             if v.finite("annual_km", s.annual_km) && !(s.annual_km > 0.0 && s.annual_km <= 5e6) {
-                v.fail("annual_km", s.annual_km, "must be in (0, 5e6] km");
+                v.fail(
+                    "annual_km",
+                    s.annual_km,
+                    format!("must be in (0, 5e6] km{}", metres_hint(s.annual_km, 5e6)),
+                );
             }
             match (s.design_life_km, s.design_life_years) {
                 (Some(k), None) => {
                     if v.finite("design_life_km", k) && !(k > 0.0 && k <= 1e8) {
-                        v.fail("design_life_km", k, "must be in (0, 1e8] km");
+                        v.fail(
+                            "design_life_km",
+                            k,
+                            format!("must be in (0, 1e8] km{}", metres_hint(k, 1e8)),
+                        );
                     }
                 }
                 (None, Some(y)) => {
@@ -377,6 +385,15 @@ impl Validate for RouteSpec {
     }
 }
 
+/// A km value above its limit by a factor near 1000 was probably written in metres.
+fn metres_hint(x: f64, max: f64) -> String {
+    if x > max && x / 1000.0 <= max {
+        format!(" (metres written in a km field? {x} m = {} km)", x / 1000.0)
+    } else {
+        String::new()
+    }
+}
+
 impl Validate for SegmentSpec {
     fn validate(&self, v: &mut Validator) {
         if self.name.trim().is_empty() {
@@ -384,7 +401,11 @@ impl Validate for SegmentSpec {
         }
         if v.finite("length_km", self.length_km) && !(self.length_km > 0.0 && self.length_km <= 1e5)
         {
-            v.fail("length_km", self.length_km, "must be in (0, 1e5] km");
+            v.fail(
+                "length_km",
+                self.length_km,
+                format!("must be in (0, 1e5] km{}", metres_hint(self.length_km, 1e5)),
+            );
         }
         if v.finite("speed_kmh", self.speed_kmh)
             && !(self.speed_kmh > 0.0 && self.speed_kmh <= 450.0)
@@ -392,7 +413,19 @@ impl Validate for SegmentSpec {
             v.fail("speed_kmh", self.speed_kmh, "must be in (0, 450] km/h");
         }
         v.optional("curve_radius_m", self.curve_radius_m, |v, f, x| {
-            v.range(f, x, 150.0, 1e6)
+            if x > 0.0 && x <= 100.0 {
+                // 0.15–100: a radius in km written in the m field.
+                v.fail(
+                    f,
+                    x,
+                    format!(
+                        "must be in [150, 1000000] m (a radius in km? {x} km = {} m)",
+                        x * 1000.0
+                    ),
+                );
+            } else {
+                v.range(f, x, 150.0, 1e6)
+            }
         });
         v.optional("cant_mm", self.cant_mm, |v, f, x| v.range(f, x, 0.0, 200.0));
         if self.cant_mm.is_some() && self.curve_radius_m.is_none() {

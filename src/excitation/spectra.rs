@@ -610,6 +610,17 @@ impl Spectrum {
                     );
                 }
                 let mm2 = v * factor;
+                if !mm2.is_finite() {
+                    return Err(InputError::new(format!(
+                        "too large: {v:e} × {factor:e} (the unit's factor to mm²) overflows; \
+                         check the column's unit"
+                    ))
+                    .in_file(path)
+                    .at(NumericTable::line_of_row(i), 0)
+                    .field(format!("column {name}"))
+                    .value(format!("{v:e}"))
+                    .into());
+                }
                 s.push(if per_rad {
                     psd_per_rad_to_per_cycle(mm2)
                 } else {
