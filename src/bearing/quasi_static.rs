@@ -80,7 +80,7 @@ pub fn solve(model: &BearingModel, load: &AppliedLoad, op: &Operating) -> Result
             return Err(Error::numerical(
                 "bearing quasi-static solver",
                 format!(
-                    "no convergence after 200 Newton iterations for load H={} V={} A={} N; residual {:.3e} N",
+                    "no convergence after 200 Newton iterations for load H={} V={} A={} N; residual {:.3e} N; is the load far beyond the bearing's capacity, or the clearance too large?",
                     load.horizontal,
                     load.vertical,
                     load.axial,
@@ -112,7 +112,13 @@ pub fn solve(model: &BearingModel, load: &AppliedLoad, op: &Operating) -> Result
         if !accepted {
             return Err(Error::numerical(
                 "bearing quasi-static solver",
-                format!("line search failed at residual {:.3e} N", r.amax()),
+                format!(
+                    "line search failed for load H={} V={} A={} N at residual {:.3e} N after {iterations} Newton iterations; is the load far beyond the bearing's capacity?",
+                    load.horizontal,
+                    load.vertical,
+                    load.axial,
+                    r.amax()
+                ),
             ));
         }
     }

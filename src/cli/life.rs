@@ -9,7 +9,7 @@
 
 use crate::bearing::{solve, AppliedLoad, BearingGeometry, BearingModel, Operating, Raceway};
 use crate::config::{self, BearingSpec, Validator};
-use crate::error::InputError;
+use crate::error::{Error, InputError};
 use crate::life::{
     self, LoadFactorConstants, LoadFactors, LoadStep, RacewayAccumulator, RacewayRatings,
     RatingConstants,
@@ -259,7 +259,7 @@ pub fn run(a: LifeArgs) -> crate::Result<u8> {
     };
     let mut acc = RacewayAccumulator::new(g.rows, g.z);
     let (mut q_in, mut q_out) = (0.0_f64, 0.0_f64);
-    for s in &steps {
+    for (i, s) in steps.iter().enumerate() {
         if s.revolutions <= 0.0 || (s.radial_n == 0.0 && s.axial_n == 0.0) {
             acc.add(
                 s.revolutions.max(0.0),
@@ -273,7 +273,19 @@ pub fn run(a: LifeArgs) -> crate::Result<u8> {
             vertical: s.radial_n,
             axial: s.axial_n,
         };
-        let sol = solve(&model, &load, &op)?;
+        let sol = solve(&model, &load, &op).map_err(|e| match (e, &a.spectrum) {
+            // Name the load-spectrum row (file line) whose load the solver could not balance.
+            (Error::Numerical { what, detail }, Some(p)) => Error::Numerical {
+                what,
+                detail: format!(
+                    "{detail} (load step {} at {}:{})",
+                    i + 1,
+                    p.display(),
+                    NumericTable::line_of_row(i)
+                ),
+            },
+            (e, _) => e,
+        })?;
         let ev = &sol.evaluation;
         let inner: Vec<Vec<f64>> = ev
             .rollers

@@ -120,7 +120,8 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         start: Instant::now(),
         last: Mutex::new(-1.0),
     };
-    let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)?;
+    let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)
+        .map_err(|e| with_segments(e, &inputs, &exp))?;
     if bar.show {
         eprintln!();
     }
@@ -155,5 +156,42 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
     match &rules {
         Some(set) => super::check::check_and_print(set, &report, a.format, a.junit.as_deref()),
         None => Ok(super::EXIT_OK),
+    }
+}
+
+/// A numerical failure names its condition by id: add where on the route that condition is run
+/// (segments, load states, polygon mileage), so that the message says where, not only what.
+fn with_segments(e: Error, inputs: &route::RouteInputs, exp: &route::expand::Expansion) -> Error {
+    let Error::Numerical { what, detail } = e else {
+        return e;
+    };
+    let Some(ci) = exp
+        .ids
+        .iter()
+        .position(|id| detail.contains(&format!("condition {id}")))
+    else {
+        return Error::Numerical { what, detail };
+    };
+    let r = &inputs.route.value;
+    let mut used: Vec<String> = Vec::new();
+    for k in exp.contributions.iter().filter(|k| k.condition == ci) {
+        let s = &r.segments[k.segment];
+        let u = format!(
+            "segment `{}` ({} km/h), load state `{}`, polygon at {} km",
+            s.name, s.speed_kmh, r.load_states[k.load_state].name, exp.nodes[k.node].mileage_km
+        );
+        if !used.contains(&u) {
+            used.push(u);
+        }
+    }
+    let shown = used.len().min(3);
+    let more = if used.len() > shown {
+        format!(" and {} more", used.len() - shown)
+    } else {
+        String::new()
+    };
+    Error::Numerical {
+        what,
+        detail: format!("{detail}; run for {}{more}", used[..shown].join("; ")),
     }
 }

@@ -141,6 +141,23 @@ struct BogieWindow {
     moves: u64,
 }
 
+/// Largest force a bearing may put on its journal before the state counts as running away, N:
+/// 100 MN, ~60 times the static load rating of an axle-box bearing and ~1000 times its static
+/// load. Beyond it the roller contact law is far outside its range and the run has diverged.
+pub const BEARING_FORCE_LIMIT_N: f64 = 1e8;
+
+/// The first bearing of an evaluation whose force was non-finite or above
+/// [`BEARING_FORCE_LIMIT_N`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BearingFault {
+    /// Index as in [`CoupledModel::bearing_index`].
+    k: usize,
+    /// Journal minus box displacement, vehicle frame, m.
+    d: [f64; 3],
+    /// Force on the journal, N.
+    force: [f64; 3],
+}
+
 pub struct CoupledModel {
     pub layout: VehicleLayout,
     pub bearing: BearingModel,
@@ -168,6 +185,8 @@ pub struct CoupledModel {
     phi_v: Vec<f64>,
     phi_y: Vec<f64>,
     phi_t: Vec<f64>,
+    /// Set by [`Dynamics::forces`] when a bearing force is non-finite or absurd.
+    bearing_fault: Option<BearingFault>,
 }
 
 impl CoupledModel {
@@ -245,6 +264,7 @@ impl CoupledModel {
             normal_force: [[[0.0; 2]; 2]; 2],
             lateral_force: [[[0.0; 2]; 2]; 2],
             journal_forces: [[0.0; 3]; 8],
+            bearing_fault: None,
         }
     }
 
@@ -377,6 +397,7 @@ impl Dynamics for CoupledModel {
 
     fn forces(&mut self, t: f64, x: &[f64], v: &[f64], f: &mut [f64]) {
         f.fill(0.0);
+        self.bearing_fault = None;
         // Vehicle suspensions and gravity.
         self.layout.mb.add_element_forces(x, v, f);
         self.layout
@@ -412,6 +433,12 @@ impl Dynamics for CoupledModel {
                     let d = [uj[0] - qb[0], uj[1] - qb[1], uj[2] - qb[2]];
                     let k = Self::bearing_index(i, j, s);
                     let fj = journal_force(&self.bearing, s, d, cage, &op, &mut self.bearings[k]);
+                    // O(1) guard: a non-finite (NaN fails the comparison) or absurd force.
+                    if !(fj[0].abs() + fj[1].abs() + fj[2].abs() <= BEARING_FORCE_LIMIT_N)
+                        && self.bearing_fault.is_none()
+                    {
+                        self.bearing_fault = Some(BearingFault { k, d, force: fj });
+                    }
                     self.journal_forces[k] = fj;
                     apply(w, &rj, &fj, f);
                     apply(bx, &[0.0; 3], &[-fj[0], -fj[1], -fj[2]], f);
@@ -477,6 +504,44 @@ impl Dynamics for CoupledModel {
                 }
             }
         }
+    }
+
+    fn fault(&self) -> Option<(String, String)> {
+        let f = self.bearing_fault?;
+        // The roller to name: the first with a non-finite load, else the most loaded.
+        let ev = &self.bearings[f.k];
+        let mut worst = (0, 0, f64::NEG_INFINITY);
+        'rows: for (row, rollers) in ev.rollers.iter().enumerate() {
+            for (j, r) in rollers.iter().enumerate() {
+                if !r.outer.is_finite() {
+                    worst = (row, j, r.outer);
+                    break 'rows;
+                }
+                if r.outer > worst.2 {
+                    worst = (row, j, r.outer);
+                }
+            }
+        }
+        let (row, j, q) = worst;
+        let why = if f.force.iter().all(|x| x.is_finite()) {
+            format!("above the limit of {BEARING_FORCE_LIMIT_N:e} N")
+        } else {
+            "non-finite".to_string()
+        };
+        Some((
+            format!("bearing {} row {}", bearing_names()[f.k], row + 1),
+            format!(
+                "force on the journal ({:e}, {:e}, {:e}) N is {why} (roller {j} outer-raceway load {q:e} N) at journal−box displacement ({:e}, {:e}, {:e}) m",
+                f.force[0], f.force[1], f.force[2], f.d[0], f.d[1], f.d[2]
+            ),
+        ))
+    }
+
+    fn location(&self, t: f64) -> String {
+        format!(
+            ", leading wheelset at {:.2} m along the track",
+            self.wheel_route_x(0, 0, t)
+        )
     }
 
     fn dof_name(&self, i: usize) -> String {

@@ -34,6 +34,17 @@ pub trait Dynamics {
         _a_prev: &mut [f64],
     ) {
     }
+    /// A fault that the last [`forces`](Dynamics::forces) call found in a sub-model, as (what,
+    /// detail): e.g. a bearing whose load is non-finite or absurd while the state still looks
+    /// finite. Checked after every step, so it must only read a stored flag. Default: none.
+    fn fault(&self) -> Option<(String, String)> {
+        None
+    }
+    /// Where the system is at time `t`, appended to error messages (e.g. ", leading wheelset at
+    /// 1234.5 m"). Default: nothing.
+    fn location(&self, _t: f64) -> String {
+        String::new()
+    }
 }
 
 /// Integrator parameters.
@@ -148,13 +159,28 @@ impl Zhai {
             return Err(Error::numerical(
                 "time integration",
                 format!(
-                    "state diverged at t = {:.6} s (step {}) in degree of freedom {} ({}): x = {:e}, v = {:e}; reduce the time step",
+                    "state diverged at t = {:.6} s (step {}{}) in degree of freedom {} ({}): x = {:e}, v = {:e}; reduce the time step (Δt = {:e} s)",
                     self.t,
                     self.steps,
+                    sys.location(self.t),
                     i,
                     sys.dof_name(i),
                     self.x[i],
-                    self.v[i]
+                    self.v[i],
+                    self.dt
+                ),
+            ));
+        }
+        // A sub-model's own check (a stored flag; see `Dynamics::fault`).
+        if let Some((what, detail)) = sys.fault() {
+            return Err(Error::numerical(
+                what,
+                format!(
+                    "{detail} at t = {:.6} s (step {}{}); the state is running away: reduce the time step (Δt = {:e} s) or check the stiffness and load inputs",
+                    self.t,
+                    self.steps,
+                    sys.location(self.t),
+                    self.dt
                 ),
             ));
         }
@@ -314,5 +340,11 @@ impl<S: Dynamics> Dynamics for Restrained<'_, S> {
     }
     fn dof_name(&self, i: usize) -> String {
         self.inner.dof_name(i)
+    }
+    fn fault(&self) -> Option<(String, String)> {
+        self.inner.fault()
+    }
+    fn location(&self, t: f64) -> String {
+        self.inner.location(t)
     }
 }

@@ -103,6 +103,23 @@ fn half_spectrum(spec: &Spectrum, c: Component, n: usize, dx: f64, seed: u64) ->
     x
 }
 
+/// (spatial frequency, PSD) of the largest (or first non-finite) PSD on the synthesis grid.
+fn largest_psd(spec: &Spectrum, c: Component, n: usize, dx: f64) -> (f64, f64) {
+    let df = 1.0 / (n as f64 * dx);
+    let mut best = (0.0, 0.0);
+    for k in 1..=n / 2 {
+        let f = k as f64 * df;
+        let s = spec.psd(c, f);
+        if !s.is_finite() {
+            return (f, s);
+        }
+        if s > best.1 {
+            best = (f, s);
+        }
+    }
+    best
+}
+
 /// The wavelength band actually synthesised: the use band cut at the Nyquist wavelength 2·dx.
 pub fn synthesis_band(spec: &Spectrum, dx_m: f64) -> Option<WavelengthBand> {
     spec.band
@@ -180,6 +197,24 @@ pub fn synthesise(
         out[pair[1].index()] = buf.iter().map(|z| z.im).collect();
     }
     let present = Component::ALL.map(|c| spec.has(c));
+    // Guard (one pass, beside an FFT of the same length): a spectrum whose PSD is too large for
+    // f64 (e.g. in wrong units, or scaled up) synthesises inf/NaN, which must not reach a model.
+    for c in Component::ALL {
+        let xs = &out[c.index()];
+        if let Some(i) = xs.iter().position(|x| !x.is_finite()) {
+            let (f_at, s_max) = largest_psd(spec, c, n, dx_m);
+            return Err(Error::numerical(
+                format!("irregularity synthesis ({} component)", c.name()),
+                format!(
+                    "sample {i} at {:.3} m of spectrum `{}` (scale {}, seed {seed}) is {}; the PSD reaches {s_max:e} mm²/(1/m) at {f_at:.4} 1/m, too large for the synthesis: check the spectrum's units and scale",
+                    i as f64 * dx_m,
+                    spec.name,
+                    spec.scale,
+                    xs[i]
+                ),
+            ));
+        }
+    }
     Ok(GridProfile {
         s0_m: 0.0,
         dx_m,
