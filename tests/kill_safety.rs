@@ -1,0 +1,248 @@
+//! Crash safety (issue 11, part 3): `axlelife run` killed with SIGKILL at random points never
+//! leaves a half-written file under a final name. Every cache entry that exists decodes with a
+//! valid checksum, every `report.json` that exists parses fully, every table that exists reads
+//! back, and the only other files are the writers' temporaries (`.<name>.tmp.<pid>`). A re-run
+//! then completes with the same report as an uninterrupted run (apart from `timing`), and a
+//! corrupted cache entry is recomputed and named.
+//!
+//! The kill delays come from a seeded generator spread over a cold run (simulation) and over a
+//! warm run (cache reads, aggregation, report writing). `AXLELIFE_KILL_SEED` and
+//! `AXLELIFE_KILLS` override the seed and the number of kills.
+
+mod common;
+use axlelife::route::cache::{decode, Cache, Lookup};
+use common::write_file;
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Two segments × two load states × two polygon states = 8 conditions of 0.35 s simulated each.
+const ROUTE: &str = "name: kill\nvehicle: crh-paper\nbearing: tbu-130x240x160\ntrack: crts2-slab\nseed: 3\n\
+service: {annual_km: 400000, design_life_km: 2000000}\n\
+load_states:\n  - {name: full, payload_kg: 6000, share: 0.7}\n  - {name: empty, payload_kg: 0, share: 0.3}\n\
+wheels:\n  reprofiling_interval_km: 100000\n  polygon_grid_km: 100000\n\
+  polygon:\n    - {order: 20, km: [0, 100000], amplitude_mm: [0.005, 0.08]}\n\
+simulation: {window_s: 0.2, settle_s: 0.15, output_rate_hz: 4000}\n\
+segments:\n\
+  - {name: fast, length_km: 10, speed_kmh: 300, irregularity: {spectrum: cn-hsr-ballastless}}\n\
+  - {name: slow, length_km: 5, speed_kmh: 200, irregularity: {spectrum: cn-hsr-ballastless}}\n";
+
+/// Small deterministic generator (64-bit LCG, high bits).
+struct Lcg(u64);
+impl Lcg {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn command(route: &Path, out: &Path, cache: &Path) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_axlelife"));
+    c.args(["run", route.to_str().unwrap(), "--out"])
+        .arg(out)
+        .arg("--cache-dir")
+        .arg(cache)
+        .args(["--threads", "2"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    c
+}
+
+/// Run to completion; returns (seconds, stderr).
+fn run(route: &Path, out: &Path, cache: &Path) -> (f64, String) {
+    let t0 = Instant::now();
+    let o = command(route, out, cache).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(0), "run failed: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    (t0.elapsed().as_secs_f64(), err)
+}
+
+/// A writer's temporary: `.<final name>.tmp.<pid>`.
+fn is_temporary(name: &str) -> bool {
+    name.starts_with('.') && name.contains(".tmp.")
+}
+
+/// Everything under a final name in the cache and output folders is complete and valid.
+fn check_nothing_half_written(out: &Path, cache: &Path, what: &str) {
+    let c = Cache {
+        dir: cache.to_path_buf(),
+    };
+    if let Ok(entries) = std::fs::read_dir(cache) {
+        for e in entries {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            if is_temporary(&name) {
+                continue;
+            }
+            let id = name
+                .strip_suffix(".json")
+                .unwrap_or_else(|| panic!("{what}: unexpected file {name} in the cache"));
+            let bytes = std::fs::read(cache.join(&name)).unwrap();
+            if let Err(why) = decode(&bytes) {
+                panic!("{what}: cache entry {name} is invalid: {why}");
+            }
+            assert!(
+                matches!(c.get(id), Lookup::Hit(_)),
+                "{what}: cache entry {name} is not a hit"
+            );
+        }
+    }
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return;
+    };
+    for e in entries {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        if is_temporary(&name) {
+            continue;
+        }
+        let p = out.join(&name);
+        if name == "report.json" {
+            let text = std::fs::read_to_string(&p).unwrap();
+            if let Err(e) = axlelife::rules::report_from_str(&text, &p) {
+                panic!("{what}: report.json does not read back: {e}");
+            }
+        } else if name.ends_with(".parquet") {
+            if let Err(e) = axlelife::report_io::read_parquet(&p) {
+                panic!("{what}: {name} does not read back: {e}");
+            }
+        } else if name.ends_with(".csv") || name.ends_with(".md") {
+            let text = std::fs::read_to_string(&p).unwrap();
+            assert!(text.ends_with('\n'), "{what}: {name} is cut short");
+        } else if name.ends_with(".html") {
+            let text = std::fs::read_to_string(&p).unwrap();
+            assert!(
+                text.trim_end().ends_with("</html>"),
+                "{what}: {name} is cut short"
+            );
+        } else {
+            panic!("{what}: unexpected file {name} in the report folder");
+        }
+    }
+}
+
+/// report.json without `timing`.
+fn without_timing(text: &str) -> Value {
+    let mut v: Value = serde_json::from_str(text).unwrap();
+    v.as_object_mut().unwrap().remove("timing");
+    v
+}
+
+fn report(out: &Path) -> String {
+    std::fs::read_to_string(out.join("report.json")).unwrap()
+}
+
+#[test]
+fn sigkill_at_random_points_never_leaves_a_half_written_file() {
+    let seed: u64 = std::env::var("AXLELIFE_KILL_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(11);
+    let kills: usize = std::env::var("AXLELIFE_KILLS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(8);
+    eprintln!("kill seed {seed}, {kills} kills");
+    let dir = tempfile::tempdir().unwrap();
+    let route = write_file(dir.path(), "kill.yaml", ROUTE);
+
+    // The uninterrupted reference: a cold run, then a warm one (times both phases).
+    let ref_out = dir.path().join("ref");
+    let ref_cache = dir.path().join("ref-cache");
+    let (cold_s, _) = run(&route, &ref_out, &ref_cache);
+    let (warm_s, _) = run(&route, &ref_out, &ref_cache);
+    let reference = report(&ref_out);
+    eprintln!("cold run {cold_s:.2} s, warm run {warm_s:.2} s");
+
+    // Kills: one cache and one report folder shared by every attempt, so that the runs build on
+    // each other's partial work. Even attempts are killed within a cold run's time (while
+    // simulating, or later when the cache is already warm); odd ones within a warm run's time
+    // (cache reads, aggregation, report writing).
+    let out = dir.path().join("out");
+    let cache = dir.path().join("cache");
+    let mut rng = Lcg(seed ^ 0x9e37_79b9_7f4a_7c15);
+    let mut killed = 0;
+    for k in 0..kills {
+        let span = if k % 2 == 0 { cold_s } else { warm_s * 1.2 };
+        let delay = Duration::from_secs_f64(rng.next_f64() * span);
+        let mut child = command(&route, &out, &cache).spawn().unwrap();
+        std::thread::sleep(delay);
+        let finished = child.try_wait().unwrap().is_some();
+        child.kill().ok(); // SIGKILL on Unix
+        let status = child.wait().unwrap();
+        if !finished && status.code().is_none() {
+            killed += 1;
+        }
+        check_nothing_half_written(
+            &out,
+            &cache,
+            &format!("kill {k} after {:.3} s", delay.as_secs_f64()),
+        );
+        // Some attempts start over with an empty cache, so that later kills hit a simulating
+        // run again.
+        if k % 4 == 3 {
+            std::fs::remove_dir_all(&cache).ok();
+        }
+    }
+    assert!(killed > 0 || kills == 0, "no run was killed");
+    eprintln!("{killed} of {kills} runs killed before they finished");
+
+    // A re-run completes, with the reference report.
+    let (_, _) = run(&route, &out, &cache);
+    check_nothing_half_written(&out, &cache, "after the re-run");
+    assert_eq!(
+        without_timing(&report(&out)),
+        without_timing(&reference),
+        "the report after the kills differs from the uninterrupted run"
+    );
+    for t in std::fs::read_dir(&ref_out).unwrap() {
+        let name = t.unwrap().file_name().to_string_lossy().into_owned();
+        if name.ends_with(".csv") {
+            assert_eq!(
+                std::fs::read(out.join(&name)).unwrap(),
+                std::fs::read(ref_out.join(&name)).unwrap(),
+                "{name} differs"
+            );
+        }
+    }
+
+    // Corrupt two entries (a flipped byte, a truncation): both are recomputed and named.
+    let mut names: Vec<String> = std::fs::read_dir(&cache)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| !is_temporary(n))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 2, "{names:?}");
+    let flipped = cache.join(&names[0]);
+    let mut bytes = std::fs::read(&flipped).unwrap();
+    let i = bytes.len() / 2;
+    bytes[i] ^= 0x20;
+    std::fs::write(&flipped, &bytes).unwrap();
+    let cut = cache.join(&names[1]);
+    let bytes = std::fs::read(&cut).unwrap();
+    std::fs::write(&cut, &bytes[..bytes.len() / 3]).unwrap();
+    let (_, err) = run(&route, &out, &cache);
+    let text = report(&out);
+    let json: Value = serde_json::from_str(&text).unwrap();
+    let corrupt: Vec<&str> = json["timing"]["corrupt_cache_entries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    for n in &names[..2] {
+        let id = n.strip_suffix(".json").unwrap();
+        assert!(corrupt.contains(&id), "{id} not in {corrupt:?}");
+        assert!(
+            err.contains(id) && err.contains("recomputing"),
+            "stderr does not name {id}: {err}"
+        );
+    }
+    assert_eq!(json["timing"]["conditions_simulated"], 2);
+    assert_eq!(without_timing(&text), without_timing(&reference));
+    check_nothing_half_written(&out, &cache, "after recomputing the corrupt entries");
+}
