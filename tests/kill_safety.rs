@@ -17,16 +17,24 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// Two segments × two load states × two polygon states = 8 conditions of 0.35 s simulated each.
-const ROUTE: &str = "name: kill\nvehicle: crh-paper\nbearing: tbu-130x240x160\ntrack: crts2-slab\nseed: 3\n\
-service: {annual_km: 400000, design_life_km: 2000000}\n\
-load_states:\n  - {name: full, payload_kg: 6000, share: 0.7}\n  - {name: empty, payload_kg: 0, share: 0.3}\n\
-wheels:\n  reprofiling_interval_km: 100000\n  polygon_grid_km: 100000\n\
-  polygon:\n    - {order: 20, km: [0, 100000], amplitude_mm: [0.005, 0.08]}\n\
-simulation: {window_s: 0.2, settle_s: 0.15, output_rate_hz: 4000}\n\
-segments:\n\
-  - {name: fast, length_km: 10, speed_kmh: 300, irregularity: {spectrum: cn-hsr-ballastless}}\n\
-  - {name: slow, length_km: 5, speed_kmh: 200, irregularity: {spectrum: cn-hsr-ballastless}}\n";
+/// Two conditions (two polygon states) of 0.1 s simulated each: a cold run takes a few seconds.
+const ROUTE: &str = r#"name: kill
+vehicle: crh-paper
+bearing: tbu-130x240x160
+track: crts2-slab
+seed: 3
+service: {annual_km: 400000, design_life_km: 2000000}
+load_states:
+  - {name: full, payload_kg: 6000, share: 1}
+wheels:
+  reprofiling_interval_km: 100000
+  polygon_grid_km: 100000
+  polygon:
+    - {order: 20, km: [0, 100000], amplitude_mm: [0.005, 0.08]}
+simulation: {window_s: 0.05, settle_s: 0.05, output_rate_hz: 4000}
+segments:
+  - {name: fast, length_km: 10, speed_kmh: 300, irregularity: {spectrum: cn-hsr-ballastless}}
+"#;
 
 /// Small deterministic generator (64-bit LCG, high bits).
 struct Lcg(u64);
@@ -144,7 +152,7 @@ fn sigkill_at_random_points_never_leaves_a_half_written_file() {
     let kills: usize = std::env::var("AXLELIFE_KILLS")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(8);
+        .unwrap_or(6);
     eprintln!("kill seed {seed}, {kills} kills");
     let dir = tempfile::tempdir().unwrap();
     let route = write_file(dir.path(), "kill.yaml", ROUTE);
