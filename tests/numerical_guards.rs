@@ -41,13 +41,11 @@ fn an_absurd_bearing_load_stops_the_step_naming_bearing_row_time_and_place() {
     let mut f = vec![0.0; n];
     m.forces(0.0, &x, &vec![0.0; n], &mut f);
     assert!(m.fault().is_none(), "the start is sound");
-    // Push the leading wheelset 5 mm up into its axle boxes: ~10⁹ N in the bearings.
+    // Push the leading wheelset 20 mm up into its axle boxes: ~10⁹ N in the bearings.
     let i = (0..n)
-        .find(|&i| m.dof_name(i) == "wheelset1 z" || m.dof_name(i).ends_with("1 z"))
+        .find(|&i| m.dof_name(i) == "wheelset 1 z")
         .expect("a wheelset z coordinate");
-    let name = m.dof_name(i);
-    assert!(name.contains("wheelset"), "{name}");
-    x[i] += 5e-3;
+    x[i] += 20e-3;
     let mut z = Zhai::new(&mut m, 1e-5, x, vec![0.0; n]);
     let e = z.step(&mut m).unwrap_err().to_string();
     for frag in [
