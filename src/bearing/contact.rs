@@ -199,6 +199,16 @@ impl RollerContactLaw {
     /// [t_min, δ] with h(t_min) < 0 ≤ h(δ); used where the polynomial Newton would leave the
     /// domain (rollers at the edge of the loaded zone).
     fn loads_bracketed(&self, delta: f64, f_rad: f64) -> RollerLoad {
+        // A non-finite approach (a diverged state) has no solution: non-finite loads, which the
+        // coupled model's guard reports (and no bracket, whose clamp would panic on NaN).
+        if !delta.is_finite() {
+            return RollerLoad {
+                outer: f64::NAN,
+                inner: f64::NAN,
+                flange: f64::NAN,
+                stiffness: 0.0,
+            };
+        }
         let k = self.k;
         let beta = self.b * f_rad / k;
         let (t_min, threshold) = if beta > 0.0 {
