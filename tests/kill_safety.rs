@@ -114,7 +114,9 @@ fn check_nothing_half_written(out: &Path, cache: &Path, what: &str) {
                 panic!("{what}: report.json does not read back: {e}");
             }
         } else if name.ends_with(".parquet") {
-            if let Err(e) = axlelife::report_io::read_parquet(&p) {
+            use polars::prelude::{ParquetReader, SerReader};
+            let f = std::fs::File::open(&p).unwrap();
+            if let Err(e) = ParquetReader::new(f).finish() {
                 panic!("{what}: {name} does not read back: {e}");
             }
         } else if name.ends_with(".csv") || name.ends_with(".md") {
