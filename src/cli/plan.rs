@@ -97,7 +97,10 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         Some(Cache::open(&a.cache_dir)?)
     };
     let bar = Bar::on_stderr();
-    let (results, stats) = execute(&sw.conditions, &sw.ids, cache.as_ref(), threads, &bar)?;
+    // The longest interval uses every polygon state of the sweep: it names a failing condition.
+    let last = sw.points.last().expect("at least one interval");
+    let (results, stats) = execute(&sw.conditions, &sw.ids, cache.as_ref(), threads, &bar)
+        .map_err(|e| super::run::with_segments(e, &last.inputs, &last.expansion))?;
     bar.finish();
     let by_id: std::collections::HashMap<&str, &route::condition::ConditionResult> = sw
         .ids
