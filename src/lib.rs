@@ -8,6 +8,8 @@ pub mod dynamics;
 pub mod error;
 pub mod excitation;
 pub mod fatigue;
+#[doc(hidden)]
+pub mod fuzzing;
 pub mod life;
 pub mod report;
 pub mod report_io;

@@ -1,0 +1,371 @@
+//! Fuzz-target bodies: each function feeds arbitrary bytes to one input loader, exactly as the
+//! command line would read a file, and discards the result. An error is the expected answer to
+//! bad input; a panic, a hang or an abort is a bug.
+//!
+//! The cargo-fuzz crate in `fuzz/` calls these functions (one target each), and
+//! `tests/fuzz_corpus.rs` runs them on stable over the seed corpora in `fuzz/corpus/<target>/`
+//! and the crash regressions in `fuzz/regressions/<target>/`. See `fuzz/README.md`.
+//!
+//! YAML and JSON loaders take text, so the bytes are passed in memory (bytes that are not UTF-8
+//! are what `read_to_string` rejects before any parser runs, so they are skipped). The CSV
+//! readers take a path (polars reads the file itself), so the bytes are written to a temporary
+//! file first.
+
+use crate::config::{
+    self, BearingSpec, CaseSpec, Loaded, RouteSpec, Source, TrackSpec, VehicleSpec,
+};
+use crate::report::*;
+use std::cell::RefCell;
+use std::path::{Path, PathBuf};
+
+/// Every target: (name, function). The name is the `fuzz/fuzz_targets/<name>.rs` file and the
+/// `fuzz/corpus/<name>/` directory.
+pub const TARGETS: &[(&str, fn(&[u8]))] = &[
+    ("bearing_yaml", bearing_yaml),
+    ("vehicle_yaml", vehicle_yaml),
+    ("track_yaml", track_yaml),
+    ("case_yaml", case_yaml),
+    ("route_yaml", route_yaml),
+    ("rules_yaml", rules_yaml),
+    ("rules_against_report_json", rules_against_report_json),
+    ("load_series_csv", load_series_csv),
+    ("measured_profile_csv", measured_profile_csv),
+    ("spectrum_csv", spectrum_csv),
+    ("life_spectrum_csv", life_spectrum_csv),
+];
+
+/// Name a fuzzed file is reported under.
+const ORIGIN: &str = "fuzz-input.yaml";
+
+fn text(data: &[u8]) -> Option<&str> {
+    std::str::from_utf8(data).ok()
+}
+
+/// A bearing file: parse, validate, and build the model geometry from it.
+pub fn bearing_yaml(data: &[u8]) {
+    let Some(t) = text(data) else { return };
+    if let Ok(spec) = config::parse::<BearingSpec>(t, Path::new(ORIGIN)) {
+        let _ = crate::bearing::geometry::BearingGeometry::from_spec(&spec);
+    }
+}
+
+/// A vehicle file: parse and validate.
+pub fn vehicle_yaml(data: &[u8]) {
+    let Some(t) = text(data) else { return };
+    let _ = config::parse::<VehicleSpec>(t, Path::new(ORIGIN));
+}
+
+/// A track file: parse and validate.
+pub fn track_yaml(data: &[u8]) {
+    let Some(t) = text(data) else { return };
+    let _ = config::parse::<TrackSpec>(t, Path::new(ORIGIN));
+}
+
+/// A simulation case file: parse and validate.
+pub fn case_yaml(data: &[u8]) {
+    let Some(t) = text(data) else { return };
+    let _ = config::parse::<CaseSpec>(t, Path::new(ORIGIN));
+}
+
+/// A route file: parse and validate; when it names built-in components only and refers to no
+/// files, also expand it into its weighted conditions (what `axlelife run` does before it
+/// simulates anything).
+pub fn route_yaml(data: &[u8]) {
+    let Some(t) = text(data) else { return };
+    let Ok(route) = config::parse::<RouteSpec>(t, Path::new(ORIGIN)) else {
+        return;
+    };
+    let uses_files = route.segments.iter().any(|s| {
+        s.irregularity.measured_file.is_some()
+            || s.irregularity
+                .spectrum
+                .as_deref()
+                .is_some_and(|x| x.ends_with(".csv") || x.contains(['/', '\\']))
+    });
+    if uses_files {
+        return;
+    }
+    let builtin = |kind: &str, name: &str| {
+        config::BUILTINS
+            .iter()
+            .any(|b| b.kind == kind && b.name == name)
+    };
+    if !(builtin("vehicle", &route.vehicle)
+        && builtin("bearing", &route.bearing)
+        && builtin("track", &route.track))
+    {
+        return;
+    }
+    let (Ok(vehicle), Ok(bearing), Ok(track)) = (
+        config::load::<VehicleSpec>("vehicle", &route.vehicle),
+        config::load::<BearingSpec>("bearing", &route.bearing),
+        config::load::<TrackSpec>("track", &route.track),
+    ) else {
+        return;
+    };
+    let segment_files = vec![None; route.segments.len()];
+    let inputs = crate::route::RouteInputs {
+        route: Loaded {
+            value: route,
+            source: Source::File {
+                path: PathBuf::from(ORIGIN),
+            },
+            text: t.to_string(),
+        },
+        vehicle,
+        bearing,
+        track,
+        segment_files,
+        input_digest: "0".repeat(64),
+    };
+    let _ = crate::route::expand::expand(&inputs);
+}
+
+/// A rule file: parse and validate, then evaluate it against [`sample_report`] and render the
+/// outcome in every format.
+pub fn rules_yaml(data: &[u8]) {
+    let Some(t) = text(data) else { return };
+    let Ok(set) = crate::rules::parse(t, Path::new(ORIGIN)) else {
+        return;
+    };
+    evaluate_and_render(&set, &sample_report());
+}
+
+/// A report JSON: read it as `axlelife check` does, then evaluate both built-in rule sets
+/// against it and render the outcomes in every format.
+pub fn rules_against_report_json(data: &[u8]) {
+    let Some(t) = text(data) else { return };
+    let Ok(report) = crate::rules::report_from_str(t, Path::new("fuzz-report.json")) else {
+        return;
+    };
+    for b in config::BUILTINS.iter().filter(|b| b.kind == "rules") {
+        let set = crate::rules::parse(b.text, Path::new(b.path)).expect("built-in rules parse");
+        evaluate_and_render(&set, &report);
+    }
+}
+
+fn evaluate_and_render(set: &crate::rules::RuleSet, report: &Report) {
+    use crate::rules::Format;
+    if let Ok(outcome) = crate::rules::evaluate(set, report) {
+        for f in [Format::Text, Format::Json, Format::Markdown] {
+            let _ = crate::rules::render(&outcome, f);
+        }
+        let _ = crate::rules::junit_xml(&outcome);
+        let _ = outcome.exit_code();
+    }
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Option<PathBuf>> = const { RefCell::new(None) };
+}
+
+/// Write `data` to this thread's scratch CSV file and call `f` with its path.
+fn with_csv_file(data: &[u8], f: impl FnOnce(&Path)) {
+    SCRATCH.with(|s| {
+        let mut s = s.borrow_mut();
+        let path = s.get_or_insert_with(|| {
+            let dir = std::env::temp_dir().join(format!("axlelife-fuzz-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).expect("create the fuzz scratch directory");
+            let n = std::thread::current().id();
+            dir.join(format!("{n:?}.csv").replace(['(', ')'], ""))
+        });
+        std::fs::write(&*path, data).expect("write the fuzz scratch file");
+        f(path);
+    });
+}
+
+/// A load series as `axlelife rainflow` reads it: the numeric CSV table, the column (the only
+/// one, or `--column` chosen as the last column of several), then counted with both rules, and
+/// binned into 10 × 10 cells as `--bins 10` does.
+pub fn load_series_csv(data: &[u8]) {
+    use crate::fatigue::{Axis, CycleList, Method, Rainflow, RangeMeanMatrix, ResiduePolicy};
+    with_csv_file(data, |path| {
+        let Ok(table) = crate::table::read_numeric_csv(path) else {
+            return;
+        };
+        let column = (table.names.len() > 1).then(|| table.names[table.names.len() - 1].clone());
+        let Ok((x, _)) = crate::cli::rainflow::select_column(&table, &column) else {
+            return;
+        };
+        let (lo, hi) = x
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+                (l.min(v), h.max(v))
+            });
+        for (method, policy) in [
+            (Method::Astm, ResiduePolicy::Half),
+            (Method::FourPoint, ResiduePolicy::Repeated),
+        ] {
+            let axes = (Axis::spanning(0.0, hi - lo, 10), Axis::spanning(lo, hi, 10));
+            let mut rf = Rainflow::with_hysteresis(
+                method,
+                0.0,
+                (CycleList::default(), RangeMeanMatrix::new(axes.0, axes.1)),
+            );
+            rf.feed(x);
+            let _ = rf.finish(policy);
+        }
+    });
+}
+
+/// A measured irregularity profile (`measured_file:` of a route segment, `--measured` of the
+/// commands): import with the default gap rule, then resample at the file's median spacing.
+pub fn measured_profile_csv(data: &[u8]) {
+    with_csv_file(data, |path| {
+        let Ok(m) = crate::excitation::measured::import(path, Default::default()) else {
+            return;
+        };
+        let d = &m.distance_m;
+        let mut steps: Vec<f64> = d.windows(2).map(|w| w[1] - w[0]).collect();
+        steps.sort_by(f64::total_cmp);
+        let _ = m.resample(steps[steps.len() / 2]);
+    });
+}
+
+/// A user irregularity spectrum (`spectrum: file.csv`): read it, then evaluate every
+/// component's PSD and RMS over its band.
+pub fn spectrum_csv(data: &[u8]) {
+    use crate::excitation::spectra::Component;
+    with_csv_file(data, |path| {
+        let Ok(s) = crate::excitation::Spectrum::from_csv(path) else {
+            return;
+        };
+        for c in Component::ALL {
+            let _ = s.psd(c, s.band.f_min());
+            let _ = s.psd(c, s.band.f_max());
+            let _ = s.rms_mm(c);
+        }
+    });
+}
+
+/// A bearing load spectrum for `axlelife life --spectrum`.
+pub fn life_spectrum_csv(data: &[u8]) {
+    with_csv_file(data, |path| {
+        let _ = crate::cli::life::read_spectrum(path);
+    });
+}
+
+/// A small but complete report (all eight bearings, two rows each) that rule files found by
+/// [`rules_yaml`] are evaluated against; also the seed of the `rules_against_report_json`
+/// corpus.
+pub fn sample_report() -> Report {
+    const IDS: [&str; 8] = [
+        "axlebox1_left",
+        "axlebox1_right",
+        "axlebox2_left",
+        "axlebox2_right",
+        "axlebox3_left",
+        "axlebox3_right",
+        "axlebox4_left",
+        "axlebox4_right",
+    ];
+    let exceedance = |scale: f64| -> Vec<ExceedancePoint> {
+        (1..=4)
+            .map(|k| {
+                let per = scale * 1e6 * 10f64.powf(-(k as f64));
+                ExceedancePoint {
+                    level_n: k as f64 * 5000.0,
+                    cycles_per_1000_km: per,
+                    cycles_design_life: per * 2400.0,
+                    basis: if k < 4 { "counted" } else { "tail_fit" }.into(),
+                }
+            })
+            .collect()
+    };
+    let bearing = |k: usize| {
+        let l10 = 5.0e6 - 2.0e5 * k as f64;
+        let peak = 9000.0 + 100.0 * k as f64;
+        let row = |n: u32| RowReport {
+            row: n,
+            l10_km: if n == 1 { 1.5 * l10 } else { 2.5 * l10 },
+            peak_outer_contact_load_n: peak - 500.0 * (n - 1) as f64,
+            peak_contact_stress_mpa: 800.0 + 10.0 * k as f64,
+            max_outer_contact_load_by_position: (-2..=2)
+                .map(|p| PositionLoad {
+                    position: p,
+                    value_n: peak * (1.0 - 0.05 * (p as f64).abs()),
+                })
+                .collect(),
+            exceedance: exceedance(1.0 / n as f64),
+            tail_fit: None,
+        };
+        BearingReport {
+            id: IDS[k].into(),
+            axle_box: (k / 2 + 1) as u32,
+            side: if k % 2 == 0 { "left" } else { "right" }.into(),
+            l10_km: l10,
+            l10_years: l10 / 500_000.0,
+            lnm_km: 1.5 * l10,
+            a_iso: 1.5,
+            l10_iso281_km: 1.1 * l10,
+            l10_rainflow_km: 0.9 * l10,
+            p_eq_n: 50_000.0 + 1000.0 * k as f64,
+            static_safety_s0: 9.0 - 0.25 * k as f64,
+            peak_outer_contact_load_n: peak,
+            peak_contact_stress_mpa: 800.0 + 10.0 * k as f64,
+            damage_per_reprofiling_cycle: 200_000.0 / l10,
+            rows: vec![row(1), row(2)],
+            damage_by_segment: vec![DamageShare {
+                name: "plain".into(),
+                share: 1.0,
+            }],
+            damage_by_polygon_state: vec![DamageShare {
+                name: "0".into(),
+                share: 1.0,
+            }],
+            convergence: Convergence {
+                half_window_spread_pct: 3.0,
+                seed_spread_pct: 0.0,
+            },
+        }
+    };
+    Report {
+        schema_version: SCHEMA_VERSION,
+        tool: ToolInfo {
+            name: "axlelife".into(),
+            version: "fuzz".into(),
+        },
+        route: RouteInfo {
+            name: "fuzz-route".into(),
+            description: "axlelife::fuzzing::sample_report".into(),
+            length_km: 500.0,
+            annual_km: 500_000.0,
+            design_life_km: 2_400_000.0,
+            design_life_years: 4.8,
+            reprofiling_interval_km: 200_000.0,
+        },
+        input_digest: "0".repeat(64),
+        seeds: vec![1],
+        reliability_pct: 90.0,
+        vehicle: "crh-paper".into(),
+        bearing: "tbu-130x240x160".into(),
+        track: "crts2-slab".into(),
+        method: "raceway".into(),
+        conditions: vec![ConditionInfo {
+            id: "c0".into(),
+            segment: "plain".into(),
+            load_state: "full".into(),
+            polygon_state: 0,
+            polygon_mileage_km: 0.0,
+            polygon_amplitude_mm: 0.003,
+            payload_kg: 0.0,
+            curve_radius_m: None,
+            dipped_joint_spacing_m: None,
+            max_damage_per_km: 1e-9,
+            seed: 1,
+            speed_kmh: 300.0,
+            weight_km: 2_400_000.0,
+            simulated_s: 1.0,
+        }],
+        bearings: (0..8).map(bearing).collect(),
+        worst_bearing: "axlebox4_right".into(),
+        timing: Timing {
+            wall_time_s: 1.0,
+            simulated_s: 1.0,
+            threads: 1,
+            corrupt_cache_entries: Vec::new(),
+            conditions_simulated: 1,
+            conditions_from_cache: 0,
+        },
+    }
+}
