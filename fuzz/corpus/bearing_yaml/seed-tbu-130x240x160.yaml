@@ -1,0 +1,39 @@
+# Double-row tapered roller axle-box bearing unit (TBU) of a CRH-type high-speed EMU.
+# Table 2 of Liao et al., "Research on Load Characteristics of Axle-Box Bearing Raceway under
+# Wheel-Rail Excitation" (the paper this tool starts from). Values the paper does not give are
+# marked DEFAULT with their source or reasoning; override them with your supplier's data.
+name: tbu-130x240x160
+description: >-
+  Double-row tapered roller axle-box bearing 130 x 240 x 160 mm, 2 x 17 rollers
+  (Liao et al., Table 2; missing values documented in the file).
+bore_mm: 130                      # Table 2: diameter of inner raceway (bore)
+outer_diameter_mm: 240            # Table 2
+width_mm: 160                     # Table 2
+rollers_per_row: 17               # Table 2
+roller_mean_diameter_mm: 26.5     # Table 2: average diameter of roller
+# DEFAULT: effective length. Each row occupies about half the 160 mm width less the cup flanges,
+# seals and spacer; 52 mm overall roller length minus 2 x 2 mm edge relief (crowning/chamfer).
+roller_effective_length_mm: 48
+# DEFAULT: pitch diameter = (bore + outer diameter)/2 = 185 mm, the usual estimate (formulas.md §1).
+pitch_diameter_mm: 185
+contact_angle_outer_deg: 11.666667   # Table 2: 11°40'
+contact_angle_inner_deg: 10.0        # Table 2
+# DEFAULT: the cone rib face is normal to the roller axis, which is inclined by
+# (α_e + α_i)/2 = 10.833° to the bearing axis, so α_f = 90° − 10.833° = 79.167°. This makes the
+# inner and outer raceway loads equal when centrifugal force is absent (Harris, Rolling Bearing
+# Analysis, tapered roller equilibrium), as the paper observes in the loaded zone.
+flange_angle_deg: 79.166667
+# DEFAULT: mounted diametral radial clearance 20 µm, i.e. an axial play C_a = C_r / tan α_e ≈ 97 µm.
+# Unmounted TBU/TAROL units have several hundred µm of axial play that the press fit on the journal
+# mostly removes; 20 µm puts the no-excitation peak roller load near the paper's 7.26 kN.
+radial_clearance_um: 20
+# DEFAULT: steel roller, ρ·π/4·D²·L with ρ = 7850 kg/m³, D = 26.5 mm, overall length 52 mm.
+roller_mass_kg: 0.225
+# DEFAULT: the rows' cages are independent; 0 aligns roller j of row 1 with roller j of row 2, as
+# the paper's position numbering (Fig. 7) does for both rows.
+row_phase_deg: 0
+material:
+  # Through-hardened bearing steel (GCr15 / 100Cr6).
+  youngs_modulus_gpa: 208
+  poisson_ratio: 0.3
+# No catalogue ratings: C and C0 are computed from the geometry (ISO 281 / ISO 76).
