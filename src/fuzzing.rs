@@ -20,7 +20,10 @@ use std::path::{Path, PathBuf};
 
 /// Every target: (name, function). The name is the `fuzz/fuzz_targets/<name>.rs` file and the
 /// `fuzz/corpus/<name>/` directory.
-pub const TARGETS: &[(&str, fn(&[u8]))] = &[
+/// A fuzz target: its name and its entry point.
+pub type Target = (&'static str, fn(&[u8]));
+
+pub const TARGETS: &[Target] = &[
     ("bearing_yaml", bearing_yaml),
     ("vehicle_yaml", vehicle_yaml),
     ("track_yaml", track_yaml),
@@ -292,7 +295,7 @@ pub fn sample_report() -> Report {
         BearingReport {
             id: IDS[k].into(),
             axle_box: (k / 2 + 1) as u32,
-            side: if k % 2 == 0 { "left" } else { "right" }.into(),
+            side: if k.is_multiple_of(2) { "left" } else { "right" }.into(),
             l10_km: l10,
             l10_years: l10 / 500_000.0,
             lnm_km: 1.5 * l10,

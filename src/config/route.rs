@@ -448,10 +448,10 @@ impl Validate for SegmentSpec {
             }
         });
         v.optional("cant_mm", self.cant_mm, |v, f, x| v.range(f, x, 0.0, 200.0));
-        if self.curve_hand.is_some() && self.curve_radius_m.is_none() {
+        if let (Some(hand), None) = (self.curve_hand, self.curve_radius_m) {
             v.fail(
                 "curve_hand",
-                format!("{:?}", self.curve_hand.expect("some")).to_lowercase(),
+                format!("{hand:?}").to_lowercase(),
                 "curve_hand needs curve_radius_m",
             );
         }

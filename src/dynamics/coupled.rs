@@ -434,9 +434,9 @@ impl Dynamics for CoupledModel {
                     let k = Self::bearing_index(i, j, s);
                     let fj = journal_force(&self.bearing, s, d, cage, &op, &mut self.bearings[k]);
                     // O(1) guard: a non-finite (NaN fails the comparison) or absurd force.
-                    if !(fj[0].abs() + fj[1].abs() + fj[2].abs() <= BEARING_FORCE_LIMIT_N)
-                        && self.bearing_fault.is_none()
-                    {
+                    let sum = fj[0].abs() + fj[1].abs() + fj[2].abs();
+                    // NaN fails the comparison too.
+                    if sum.is_nan() || sum > BEARING_FORCE_LIMIT_N && self.bearing_fault.is_none() {
                         self.bearing_fault = Some(BearingFault { k, d, force: fj });
                     }
                     self.journal_forces[k] = fj;
