@@ -11,30 +11,24 @@
 
 mod common;
 use axlelife::route::cache::{decode, Cache, Lookup};
-use common::write_file;
+use common::{write_file, SmallRoute};
 use serde_json::Value;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// Two conditions (two polygon states) of 0.1 s simulated each: a cold run takes a few seconds.
-const ROUTE: &str = r#"name: kill
-vehicle: crh-paper
-bearing: tbu-130x240x160
-track: crts2-slab
-seed: 3
-service: {annual_km: 400000, design_life_km: 2000000}
-load_states:
-  - {name: full, payload_kg: 6000, share: 1}
-wheels:
-  reprofiling_interval_km: 100000
-  polygon_grid_km: 100000
-  polygon:
-    - {order: 20, km: [0, 100000], amplitude_mm: [0.005, 0.08]}
-simulation: {window_s: 0.05, settle_s: 0.05, output_rate_hz: 4000}
-segments:
-  - {name: fast, length_km: 10, speed_kmh: 300, irregularity: {spectrum: cn-hsr-ballastless}}
-"#;
+fn route() -> String {
+    SmallRoute {
+        name: "kill",
+        seed: 3,
+        window_s: 0.05,
+        settle_s: 0.05,
+        segments: vec![("fast", 10.0, 300.0, 1.0)],
+        ..SmallRoute::default()
+    }
+    .yaml()
+}
 
 /// Small deterministic generator (64-bit LCG, high bits).
 struct Lcg(u64);
@@ -157,7 +151,7 @@ fn sigkill_at_random_points_never_leaves_a_half_written_file() {
         .unwrap_or(6);
     eprintln!("kill seed {seed}, {kills} kills");
     let dir = tempfile::tempdir().unwrap();
-    let route = write_file(dir.path(), "kill.yaml", ROUTE);
+    let route = write_file(dir.path(), "kill.yaml", &route());
 
     // The uninterrupted reference: a cold run, then a warm one (times both phases).
     let ref_out = dir.path().join("ref");

@@ -4,31 +4,22 @@
 //! exit codes.
 
 mod common;
-use common::{axlelife_in, write_file};
+use common::{axlelife_in, write_file, SmallRoute};
 use serde_json::Value;
 use std::path::Path;
 
-/// Polygon growth 5 → 80 µm over 200 000 km on a 50 000 km grid.
-const ROUTE: &str = "name: small-plan
-vehicle: crh-paper
-bearing: tbu-130x240x160
-track: crts2-slab
-seed: 11
-service: {annual_km: 400000, design_life_km: 2000000}
-load_states:
-  - {name: full, payload_kg: 6000, share: 1}
-wheels:
-  reprofiling_interval_km: 100000
-  polygon_grid_km: 50000
-  polygon:
-    - {order: 20, km: [0, 100000, 200000], amplitude_mm: [0.005, 0.04, 0.08]}
-simulation: {window_s: 0.2, settle_s: 0.15, output_rate_hz: 4000}
-segments:
-  - name: line
-    length_km: 10
-    speed_kmh: 300
-    irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0}
-";
+/// Polygon growth 5 → 80 µm over 200 000 km on a 50 000 km grid, one 10 km segment at 300 km/h.
+fn route() -> String {
+    SmallRoute {
+        name: "small-plan",
+        seed: 11,
+        polygon_grid_km: 50_000.0,
+        polygon: Some((vec![0.0, 100_000.0, 200_000.0], vec![0.005, 0.04, 0.08])),
+        segments: vec![("line", 10.0, 300.0, 1.0)],
+        ..SmallRoute::default()
+    }
+    .yaml()
+}
 
 fn rules(l10_min_km: f64) -> String {
     format!(
@@ -101,7 +92,7 @@ fn without_timing(v: &Value) -> Value {
 fn plan_sweeps_reuses_the_cache_and_recommends_the_longest_passing_interval() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write_file(dir, "route.yaml", ROUTE);
+    write_file(dir, "route.yaml", &route());
     write_file(dir, "lenient.yaml", &rules(1000.0));
 
     // 1. Nothing fails: the recommendation is the longest interval and says so.
@@ -213,7 +204,7 @@ fn plan_sweeps_reuses_the_cache_and_recommends_the_longest_passing_interval() {
 fn bad_plan_arguments_exit_2_before_any_simulation() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
-    write_file(dir, "route.yaml", ROUTE);
+    write_file(dir, "route.yaml", &route());
     write_file(dir, "ok.yaml", &rules(1000.0));
     let args = |intervals: &str, rules: &str| {
         axlelife_in(

@@ -2,7 +2,7 @@
 //! dynamics: the report folder, determinism, the cache, and the invariants of issue 7.
 
 mod common;
-use common::{axlelife_in, write_file};
+use common::{axlelife_in, write_file, SmallRoute as Small};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -11,67 +11,6 @@ use std::sync::OnceLock;
 fn shared_cache() -> &'static Path {
     static DIR: OnceLock<tempfile::TempDir> = OnceLock::new();
     DIR.get_or_init(|| tempfile::tempdir().unwrap()).path()
-}
-
-/// Parameters of the small test route.
-#[derive(Clone)]
-struct Small {
-    segments: Vec<(&'static str, f64, f64, f64)>, // name, length_km, speed_kmh, scale
-    annual_km: f64,
-    polygon: bool,
-    /// Constant 80 µm polygon (one state) instead of the growing one.
-    worn: bool,
-    /// Rail roughness at this offset from the ISO 3095 limit, dB (absent: none).
-    roughness_db: Option<f64>,
-    /// Curve (radius m, hand) on every segment, no cant.
-    curve: Option<(f64, &'static str)>,
-}
-
-impl Default for Small {
-    fn default() -> Self {
-        Small {
-            segments: vec![("line", 10.0, 250.0, 1.0)],
-            annual_km: 400_000.0,
-            polygon: true,
-            worn: false,
-            roughness_db: None,
-            curve: None,
-        }
-    }
-}
-
-impl Small {
-    fn yaml(&self) -> String {
-        let mut s = format!(
-            "name: small\nvehicle: crh-paper\nbearing: tbu-130x240x160\ntrack: crts2-slab\nseed: 7\n\
-             service: {{annual_km: {}, design_life_km: 2000000}}\n\
-             load_states:\n  - {{name: full, payload_kg: 6000, share: 1}}\n\
-             wheels:\n  reprofiling_interval_km: 100000\n  polygon_grid_km: 100000\n",
-            self.annual_km
-        );
-        if self.worn {
-            s.push_str("  polygon:\n    - {order: 20, km: [0], amplitude_mm: [0.08]}\n");
-        } else if self.polygon {
-            s.push_str(
-                "  polygon:\n    - {order: 20, km: [0, 100000], amplitude_mm: [0.005, 0.08]}\n",
-            );
-        }
-        s.push_str(
-            "simulation: {window_s: 0.2, settle_s: 0.15, output_rate_hz: 4000}\nsegments:\n",
-        );
-        for (n, l, v, k) in &self.segments {
-            s.push_str(&format!(
-                "  - name: {n}\n    length_km: {l}\n    speed_kmh: {v}\n{}    irregularity: {{spectrum: cn-hsr-ballastless, scale: {k}{}}}\n",
-                self.curve
-                    .map(|(r, hand)| format!("    curve_radius_m: {r}\n    curve_hand: {hand}\n"))
-                    .unwrap_or_default(),
-                self.roughness_db
-                    .map(|db| format!(", rail_roughness: {{offset_db: {db}}}"))
-                    .unwrap_or_default()
-            ));
-        }
-        s
-    }
 }
 
 struct Out {
@@ -336,8 +275,7 @@ fn l10_falls_with_speed_irregularity_and_polygon_amplitude() {
     // on round wheels. The track sample is the same in each pair (seeds from the irregularity).
     let route = |v: f64, k: f64, worn: bool| Small {
         segments: vec![("line", 10.0, v, k)],
-        polygon: false,
-        worn,
+        polygon: if worn { Small::worn_polygon() } else { None },
         ..Small::default()
     };
     let slow = min_l10(&run_route(&route(200.0, 1.0, true), &[]).json);
@@ -371,7 +309,7 @@ fn rail_roughness_raises_the_roller_loads_and_lowers_l10() {
     // 3095 limit roughness below its 2 m shortest wavelength (as the paper's track cases).
     let route = |db: Option<f64>| Small {
         segments: vec![("line", 10.0, 300.0, 1.0)],
-        polygon: false,
+        polygon: None,
         roughness_db: db,
         ..Small::default()
     };
@@ -406,7 +344,7 @@ fn curve_hand_decides_which_side_is_loaded_and_both_runs_each_half() {
     // carry more. Left-hand curve: the right side is outside.
     let route = |hand: &'static str| Small {
         segments: vec![("curve", 10.0, 250.0, 1.0)],
-        polygon: false,
+        polygon: None,
         curve: Some((5500.0, hand)),
         ..Small::default()
     };

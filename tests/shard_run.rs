@@ -4,7 +4,7 @@
 //! to its `timing` block (the last field).
 
 mod common;
-use common::{axlelife_in, write_file};
+use common::{axlelife_in, write_file, SmallRoute};
 use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -14,24 +14,17 @@ use std::sync::OnceLock;
 const BIN: &str = env!("CARGO_BIN_EXE_axlelife");
 
 /// Two segments × two polygon states = four conditions, 0.2 s simulated each.
-const ROUTE: &str = r#"name: small-shard
-vehicle: crh-paper
-bearing: tbu-130x240x160
-track: crts2-slab
-seed: 11
-service: {annual_km: 400000, design_life_km: 2000000}
-load_states:
-  - {name: full, payload_kg: 6000, share: 1}
-wheels:
-  reprofiling_interval_km: 100000
-  polygon_grid_km: 100000
-  polygon:
-    - {order: 20, km: [0, 100000], amplitude_mm: [0.005, 0.08]}
-simulation: {window_s: 0.1, settle_s: 0.1, output_rate_hz: 4000}
-segments:
-  - {name: a, length_km: 10, speed_kmh: 250, irregularity: {spectrum: cn-hsr-ballastless, scale: 1.0}}
-  - {name: b, length_km: 5, speed_kmh: 300, irregularity: {spectrum: cn-hsr-ballastless, scale: 1.2}}
-"#;
+fn route(seed: u64) -> String {
+    SmallRoute {
+        name: "small-shard",
+        seed,
+        window_s: 0.1,
+        settle_s: 0.1,
+        segments: vec![("a", 10.0, 250.0, 1.0), ("b", 5.0, 300.0, 1.2)],
+        ..SmallRoute::default()
+    }
+    .yaml()
+}
 
 struct Fixture {
     dir: tempfile::TempDir,
@@ -48,7 +41,7 @@ fn fixture() -> &'static Fixture {
     static F: OnceLock<Fixture> = OnceLock::new();
     F.get_or_init(|| {
         let dir = tempfile::tempdir().unwrap();
-        let route = write_file(dir.path(), "small.yaml", ROUTE);
+        let route = write_file(dir.path(), "small.yaml", &route(11));
         let store = dir.path().join("single-store");
         let out = dir.path().join("single");
         let r = axlelife_in(
@@ -351,17 +344,13 @@ fn merge_names_missing_and_corrupt_conditions_and_exits_2() {
 fn merge_refuses_a_route_changed_since_conditions() {
     let f = fixture();
     let d = tempfile::tempdir().unwrap();
-    write_file(d.path(), "small.yaml", ROUTE);
+    write_file(d.path(), "small.yaml", &route(11));
     let r = run_in(
         d.path(),
         &["conditions", "small.yaml", "--out", "plan.json"],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    write_file(
-        d.path(),
-        "small.yaml",
-        &ROUTE.replace("seed: 11", "seed: 12"),
-    );
+    write_file(d.path(), "small.yaml", &route(12));
     let r = run_in(
         d.path(),
         &[
@@ -682,4 +671,94 @@ fn kubernetes_manifest_parses_with_the_expected_kinds() {
         .unwrap();
     assert_eq!(mcmd[1].as_str(), Some("merge"));
     assert_eq!(merge["suspend"].as_bool(), Some(true));
+}
+
+#[test]
+fn merge_of_an_interval_sweep_writes_the_plan_that_plan_writes() {
+    let f = fixture();
+    let d = tempfile::tempdir().unwrap();
+    write_file(d.path(), "small.yaml", &route(11));
+    // Rules with an L10 floor: the plan needs rules (the conditions file records them).
+    let r = run_in(
+        d.path(),
+        &[
+            "conditions",
+            "small.yaml",
+            "--intervals-km",
+            "50000..150000:50000",
+            "--rules",
+            "multiple-unit-guideline",
+            "--out",
+            "sweep.json",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // The sweep's states all lie on the route's grid (0 and 100 000 km; 200 000 km repeats the
+    // last state of the growth table), so the single run's store holds every condition.
+    let store = d.path().join("store");
+    std::fs::create_dir_all(&store).unwrap();
+    for id in &f.ids {
+        let file = format!("{id}.json");
+        std::fs::copy(f.store.join(&file), store.join(&file)).unwrap();
+    }
+    let r = run_in(
+        d.path(),
+        &["run-conditions", "sweep.json", "--store", "store"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let r = run_in(
+        d.path(),
+        &["merge", "sweep.json", "--store", "store", "--out", "merged"],
+    );
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(r.stdout.contains("recommended interval"), "{}", r.stdout);
+    let merged = d.path().join("merged/small-shard-plan/plan.json");
+    assert!(merged.is_file(), "{}", r.stdout);
+    // `plan` on the same store: nothing simulated, the same plan apart from timing.
+    let r = run_in(
+        d.path(),
+        &[
+            "plan",
+            "small.yaml",
+            "--rules",
+            "multiple-unit-guideline",
+            "--intervals-km",
+            "50000..150000:50000",
+            "--cache-dir",
+            "store",
+            "--out",
+            "planned",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let read = |p: &Path| -> Value {
+        let mut v: Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+        v.as_object_mut().unwrap().remove("timing");
+        v
+    };
+    let planned: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path().join("planned/plan.json")).unwrap())
+            .unwrap();
+    assert_eq!(planned["timing"]["conditions_simulated"], 0);
+    assert_eq!(read(&merged), read(&d.path().join("planned/plan.json")));
+    // Without rules, merge writes the reports and says why there is no plan.
+    run_in(
+        d.path(),
+        &[
+            "conditions",
+            "small.yaml",
+            "--intervals-km",
+            "50000,100000",
+            "--out",
+            "norules.json",
+        ],
+    );
+    let r = run_in(
+        d.path(),
+        &["merge", "norules.json", "--store", "store", "--out", "bare"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stderr.contains("needs rules"), "{}", r.stderr);
+    assert!(d.path().join("bare/small-shard/report.json").is_file());
+    assert!(!d.path().join("bare/small-shard-plan").exists());
 }

@@ -2,7 +2,10 @@
 //! condition of a conditions file (exit 2 naming the missing ones otherwise), that no route
 //! changed since `conditions` (input digest), and write each route's report folder
 //! (`OUT/<route name>/`) exactly as `axlelife run` would; only the `timing` block differs (wall
-//! time, conditions simulated vs from the cache, simulated seconds, threads).
+//! time, conditions simulated vs from the cache, simulated seconds, threads). When the conditions
+//! file covers an interval sweep (`conditions --intervals-km`) and rules are given (here or in
+//! the conditions file), it also writes each route's maintenance plan (`OUT/<route name>-plan/`)
+//! exactly as `axlelife plan` would, and the exit code is 1 when no interval passes.
 
 use crate::route::cache::{Cache, Lookup};
 use crate::route::condition::ConditionResult;
@@ -38,11 +41,7 @@ pub struct MergeArgs {
 
 pub fn run(a: MergeArgs) -> crate::Result<u8> {
     let start = Instant::now();
-    if let Some(t) = a.threads {
-        let mut v = crate::config::Validator::for_cli();
-        v.at_least("--threads", t as i64, 1);
-        v.finish()?;
-    }
+    let threads = super::run::threads_or_cores(a.threads)?;
     let plan = ConditionsFile::read(&a.plan)?;
     let rules_cli = match &a.rules {
         Some(r) => Some(crate::rules::load(r)?),
@@ -125,11 +124,6 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
             store.display()
         );
     }
-    let threads = a.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
     let mut code = super::EXIT_OK;
     for (r, inputs) in plan.routes.iter().zip(&inputs) {
         let exp = route::expand::expand(inputs)?;
@@ -177,6 +171,35 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
         if let Some(set) = &rules {
             let c = super::check::check_and_print(set, &report, a.format, None)?;
             code = code.max(c);
+        }
+        // An interval sweep (`conditions --intervals-km`): the maintenance plan as `plan` writes
+        // it, from the same stored results.
+        if let Some(iv) = &r.intervals_km {
+            let Some(set) = &rules else {
+                eprintln!(
+                    "note: {}: the conditions cover an interval sweep, but a maintenance plan \
+                     needs rules (`--rules`); only the report at the route's own interval was \
+                     written",
+                    r.name
+                );
+                continue;
+            };
+            let sw = route::sweep::expand_sweep(inputs, iv)?;
+            let by_id = results.iter().map(|(k, v)| (k.as_str(), v)).collect();
+            let stats = ExecutionStats {
+                from_cache: sw.conditions.len(),
+                ..Default::default()
+            };
+            let plan = super::plan::build_plan(
+                inputs, &sw, iv, set, &by_id, &stats, threads, start, None,
+            )?;
+            super::plan::write_and_print(
+                &plan,
+                &stats,
+                &out.join(format!("{}-plan", r.name)),
+                start,
+            )?;
+            code = code.max(super::plan::exit_code(&plan));
         }
     }
     Ok(code)

@@ -5,14 +5,15 @@
 //! Exit 0 when some interval passes every error-severity rule, 1 when none does, 2 on errors.
 
 use super::run::{threads_or_cores, Bar};
-use crate::config::Validator;
 use crate::plan::{self, Plan, PLAN_KIND, PLAN_SCHEMA_VERSION};
 use crate::route::cache::Cache;
+use crate::route::condition::ConditionResult;
 use crate::route::execute::execute;
+use crate::route::execute::ExecutionStats;
 use crate::route::{self, sweep};
 use clap::Args;
-use std::collections::BTreeSet;
-use std::path::PathBuf;
+use std::collections::{BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Debug, Args)]
@@ -56,11 +57,7 @@ const QUADRATURE: &str = "cycle-averaged damage rate (1/I)∫₀ᴵ d(m) dm by t
 
 pub fn run(a: PlanArgs) -> crate::Result<u8> {
     let start = Instant::now();
-    if let Some(t) = a.threads {
-        let mut v = Validator::for_cli();
-        v.at_least("--threads", t as i64, 1);
-        v.finish()?;
-    }
+    let threads = threads_or_cores(a.threads)?;
     let rules = crate::rules::load(&a.rules)?;
     let intervals = sweep::parse_intervals(&a.intervals_km, "--intervals-km")?;
     let inputs = route::load(&a.route)?;
@@ -90,7 +87,6 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{name}-plan")));
-    let threads = threads_or_cores(a.threads);
     let cache = if a.no_cache {
         None
     } else {
@@ -102,60 +98,109 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
     let (results, stats) = execute(&sw.conditions, &sw.ids, cache.as_ref(), threads, &bar)
         .map_err(|e| super::run::with_segments(e, &last.inputs, &last.expansion))?;
     bar.finish();
-    let by_id: std::collections::HashMap<&str, &route::condition::ConditionResult> = sw
+    let by_id: HashMap<&str, &ConditionResult> = sw
         .ids
         .iter()
         .map(|s| s.as_str())
         .zip(results.iter())
         .collect();
+    let plan = build_plan(
+        &inputs,
+        &sw,
+        &intervals,
+        &rules,
+        &by_id,
+        &stats,
+        threads,
+        start,
+        a.interval_reports.then_some(out.as_path()),
+    )?;
+    write_and_print(&plan, &stats, &out, start)?;
+    Ok(exit_code(&plan))
+}
+
+/// Exit code of a plan: 0 with a recommendation, 1 when no interval passes.
+pub(crate) fn exit_code(plan: &Plan) -> u8 {
+    if plan.recommended_interval_km.is_some() {
+        super::EXIT_OK
+    } else {
+        super::EXIT_RULE_FAILED
+    }
+}
+
+/// Per interval, aggregate the route report from the simulated results (`by_id`, every id of
+/// the sweep) exactly as `run` does, evaluate the rules, and assemble the plan. With
+/// `interval_reports`, each interval's full report is also written to
+/// `<dir>/intervals/<km>/`. Shared by `plan` and `merge`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn build_plan(
+    inputs: &route::RouteInputs,
+    sw: &sweep::Sweep,
+    intervals: &[f64],
+    rules: &crate::rules::RuleSet,
+    by_id: &HashMap<&str, &ConditionResult>,
+    stats: &ExecutionStats,
+    threads: usize,
+    start: Instant,
+    interval_reports: Option<&Path>,
+) -> crate::Result<Plan> {
+    let name = inputs.route.value.name.clone();
     let (rel_pct, rel_source) =
-        plan::replacement_reliability(&rules, inputs.route.value.reliability_pct);
+        plan::replacement_reliability(rules, inputs.route.value.reliability_pct);
     let mut rows = Vec::with_capacity(sw.points.len());
     let mut seeds = BTreeSet::new();
     for p in &sw.points {
-        let res: Vec<_> = p
+        let res = p
             .expansion
             .ids
             .iter()
-            .map(|id| (*by_id[id.as_str()]).clone())
-            .collect();
+            .map(|id| {
+                by_id.get(id.as_str()).map(|r| (*r).clone()).ok_or_else(|| {
+                    crate::Error::Other(format!(
+                        "interval {:.0} km needs condition {id}, which has no result",
+                        p.interval_km
+                    ))
+                })
+            })
+            .collect::<crate::Result<Vec<_>>>()?;
         let report = route::aggregate::aggregate(
             &p.inputs,
             &p.expansion,
             &res,
-            &stats,
+            stats,
             threads,
             start.elapsed().as_secs_f64(),
         )?;
         seeds.extend(report.seeds.iter().copied());
-        let outcome = crate::rules::evaluate(&rules, &report)?;
-        if a.interval_reports {
+        let outcome = crate::rules::evaluate(rules, &report)?;
+        if let Some(dir) = interval_reports {
             crate::report::write_all(
                 &report,
-                &out.join("intervals").join(format!("{:.0}", p.interval_km)),
+                &dir.join("intervals").join(format!("{:.0}", p.interval_km)),
             )?;
         }
         rows.push(plan::interval_result(
             &report,
-            &rules,
+            rules,
             &outcome,
             &p.expansion.nodes,
             rel_pct,
         )?);
     }
     let (recommended, recommendation, limiting) = plan::recommend(&rows);
-    let plan = Plan {
+    Ok(Plan {
         schema_version: PLAN_SCHEMA_VERSION,
         kind: PLAN_KIND.into(),
         tool: crate::report::ToolInfo {
             name: "axlelife".into(),
             version: route::TOOL_VERSION.into(),
+            model_revision: route::MODEL_REVISION,
         },
         route: name.clone(),
         input_digest: inputs.input_digest.clone(),
         rules_name: rules.name.clone(),
         rules_file: rules.origin.display().to_string(),
-        intervals_km: intervals.clone(),
+        intervals_km: intervals.to_vec(),
         polygon_grid_km: inputs.route.value.wheels.polygon_grid_km,
         quadrature: QUADRATURE.into(),
         replacement_reliability_pct: rel_pct,
@@ -174,8 +219,18 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
             threads,
             corrupt_cache_entries: stats.corrupt.clone(),
         },
-    };
-    plan::render::write_all(&plan, &out)?;
+    })
+}
+
+/// Write the plan's files into `out` and print its table.
+pub(crate) fn write_and_print(
+    plan: &Plan,
+    stats: &ExecutionStats,
+    out: &Path,
+    start: Instant,
+) -> crate::Result<()> {
+    let name = &plan.route;
+    plan::render::write_all(plan, out)?;
     println!(
         "{name}: {} intervals, {} distinct conditions ({} simulated, {} from the cache) in {:.1} s",
         plan.intervals.len(),
@@ -207,9 +262,5 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         "wrote {}/plan.json, plan.md, plan.html, plan.csv, plan.parquet",
         out.display()
     );
-    Ok(if plan.recommended_interval_km.is_some() {
-        super::EXIT_OK
-    } else {
-        super::EXIT_RULE_FAILED
-    })
+    Ok(())
 }

@@ -93,21 +93,24 @@ impl Progress for Bar {
 }
 
 /// `--threads` or the available cores.
-pub(crate) fn threads_or_cores(threads: Option<usize>) -> usize {
-    threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    })
-}
-
-pub fn run(a: RunArgs) -> crate::Result<u8> {
-    let start = Instant::now();
-    if let Some(t) = a.threads {
+/// `--threads` checked (at least 1; exit 2 otherwise), or the available cores when absent.
+/// Shared by every command that simulates or aggregates.
+pub(crate) fn threads_or_cores(threads: Option<usize>) -> crate::Result<usize> {
+    if let Some(t) = threads {
         let mut v = Validator::for_cli();
         v.at_least("--threads", t as i64, 1);
         v.finish()?;
     }
+    Ok(threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    }))
+}
+
+pub fn run(a: RunArgs) -> crate::Result<u8> {
+    let start = Instant::now();
+    let threads = threads_or_cores(a.threads)?;
     // Rules first: a bad rule file stops before anything is simulated.
     let rules = match &a.rules {
         Some(r) => Some(crate::rules::load(r)?),
@@ -120,7 +123,6 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(&name));
-    let threads = threads_or_cores(a.threads);
     if a.dry_run {
         for (c, id) in exp.conditions.iter().zip(&exp.ids) {
             println!(

@@ -53,11 +53,7 @@ pub(crate) fn enter_plan_dir(plan: &ConditionsFile) -> crate::Result<()> {
 
 pub fn run(a: RunConditionsArgs) -> crate::Result<u8> {
     let start = Instant::now();
-    if let Some(t) = a.threads {
-        let mut v = crate::config::Validator::for_cli();
-        v.at_least("--threads", t as i64, 1);
-        v.finish()?;
-    }
+    let threads = super::run::threads_or_cores(a.threads)?;
     let plan = ConditionsFile::read(&a.plan)?;
     let (shard, source) =
         match Shard::resolve(a.shard.as_deref(), a.shards, |k| std::env::var(k).ok())? {
@@ -99,11 +95,6 @@ pub fn run(a: RunConditionsArgs) -> crate::Result<u8> {
         .collect();
     let my_ids: Vec<String> = mine.iter().map(|&i| ids[i].clone()).collect();
     drop(plan);
-    let threads = a.threads.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
     let cache = Cache::open(&store)?;
     let bar = super::run::Bar::on_stderr();
     let (_, stats) = execute(&conditions, &my_ids, Some(&cache), threads, &bar)?;

@@ -39,6 +39,10 @@ pub struct Report {
 pub struct ToolInfo {
     pub name: String,
     pub version: String,
+    /// Simulation-model revision that computed the condition results (part of every condition
+    /// id; see `route::MODEL_REVISION`). Absent in reports from before it existed.
+    #[serde(default)]
+    pub model_revision: u32,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

@@ -440,6 +440,7 @@ pub fn aggregate(
         tool: ToolInfo {
             name: "axlelife".into(),
             version: super::TOOL_VERSION.into(),
+            model_revision: super::MODEL_REVISION,
         },
         route: RouteInfo {
             name: r.name.clone(),

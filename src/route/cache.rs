@@ -9,7 +9,7 @@
 //! ([`super::condition::Condition::id`]), so a hit is always valid for the condition asked for.
 
 use super::condition::ConditionResult;
-use super::{sha256_hex, TOOL_VERSION};
+use super::{sha256_hex, MODEL_REVISION, TOOL_VERSION};
 use crate::error::Error;
 use std::path::{Path, PathBuf};
 
@@ -56,6 +56,10 @@ impl Cache {
             Ok(r) if r.tool_version != TOOL_VERSION => {
                 Lookup::Corrupt(format!("written by version {}", r.tool_version))
             }
+            Ok(r) if r.model_revision != MODEL_REVISION => Lookup::Corrupt(format!(
+                "written by model revision {} (this build: {MODEL_REVISION})",
+                r.model_revision
+            )),
             Ok(r) => Lookup::Hit(Box::new(r)),
             Err(why) => Lookup::Corrupt(why),
         }
@@ -100,6 +104,7 @@ mod tests {
         ConditionResult {
             id: id.into(),
             tool_version: TOOL_VERSION.into(),
+            model_revision: MODEL_REVISION,
             window_s: 0.5,
             window_km: 0.03,
             inner_revolutions: 12.0,

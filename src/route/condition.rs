@@ -87,12 +87,13 @@ impl Condition {
         serde_json::to_string(self).expect("a condition serialises")
     }
 
-    /// Stable content-hash id: the first 16 hex digits of SHA-256 over the tool version and the
-    /// canonical JSON.
+    /// Stable content-hash id: the first 16 hex digits of SHA-256 over the tool version, the
+    /// model revision ([`super::MODEL_REVISION`]) and the canonical JSON.
     pub fn id(&self) -> String {
         let text = format!(
-            "axlelife {}\n{}",
+            "axlelife {} model {}\n{}",
             super::TOOL_VERSION,
+            super::MODEL_REVISION,
             self.canonical_json()
         );
         super::sha256_hex(text.as_bytes())[..16].to_string()
@@ -192,6 +193,10 @@ pub struct BearingResult {
 pub struct ConditionResult {
     pub id: String,
     pub tool_version: String,
+    /// [`super::MODEL_REVISION`] of the build that computed it (absent in entries written before
+    /// the revision existed: read as 0, which no build has, so they are never hits).
+    #[serde(default)]
+    pub model_revision: u32,
     /// Evaluated window, s, and the distance run in it, km.
     pub window_s: f64,
     pub window_km: f64,
@@ -599,6 +604,7 @@ pub fn simulate_condition(
     Ok(ConditionResult {
         id: c.id(),
         tool_version: super::TOOL_VERSION.to_string(),
+        model_revision: super::MODEL_REVISION,
         window_s: c.window_s,
         window_km: speed * c.window_s / 1000.0,
         inner_revolutions: f_inner * c.window_s,

@@ -21,6 +21,14 @@ use std::path::PathBuf;
 /// Version of the tool that enters every content hash.
 pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 
+/// Revision of the simulation model, the second part of every condition id and cache entry.
+/// **Bump it in any change that alters [`condition::simulate_condition`]'s result for the same
+/// [`condition::Condition`]** (physics, integrator, observers, defaults that are not part of the
+/// condition): the version alone would let a development build reuse entries computed by older
+/// physics under the same version number. History: 1 = first revision with an explicit number
+/// (0.1.0, rail roughness and curve hand in route files).
+pub const MODEL_REVISION: u32 = 1;
+
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {
     const H: &[u8; 16] = b"0123456789abcdef";
@@ -146,7 +154,7 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
         }
     };
     let mut h = Sha256::new();
-    h.update(format!("axlelife {TOOL_VERSION}\n").as_bytes());
+    h.update(format!("axlelife {TOOL_VERSION} model {MODEL_REVISION}\n").as_bytes());
     for t in [&route.text, &vehicle.text, &bearing.text, &track.text] {
         h.update((t.len() as u64).to_le_bytes());
         h.update(t.as_bytes());

@@ -6,7 +6,7 @@
 //!
 //! # The conditions file (`"kind": "axlelife-conditions"`, `schema_version` 1)
 //!
-//! JSON with `kind`, `schema_version`, `tool_version`, `cwd` (the directory `conditions` ran in:
+//! JSON with `kind`, `schema_version`, `tool_version`, `model_revision`, `cwd` (the directory `conditions` ran in:
 //! relative paths in the routes and in the conditions' measured profiles are relative to it;
 //! `run-conditions` and `merge` change into it when it exists), `cost_unit`, `total_cost_s`,
 //! `rules` (optional rule file for `merge`), `routes` (per route: `name`, `route` as given, its
@@ -81,6 +81,10 @@ pub struct ConditionsFile {
     pub kind: String,
     pub schema_version: u32,
     pub tool_version: String,
+    /// [`super::MODEL_REVISION`] of the build that wrote it (0 when absent: files from before
+    /// the revision existed, whose ids no current build reproduces).
+    #[serde(default)]
+    pub model_revision: u32,
     /// Directory `conditions` ran in (absolute).
     pub cwd: String,
     pub cost_unit: String,
@@ -167,6 +171,7 @@ pub fn build(
         kind: KIND.into(),
         schema_version: SCHEMA_VERSION,
         tool_version: super::TOOL_VERSION.into(),
+        model_revision: super::MODEL_REVISION,
         cwd: cwd.to_string_lossy().into_owned(),
         cost_unit: format!(
             "estimated CPU-seconds on one core: steps = (settle_s + window_s) / time_step_s \
@@ -221,6 +226,14 @@ impl ConditionsFile {
                  `axlelife conditions` again with this version",
                 f.tool_version,
                 super::TOOL_VERSION
+            )));
+        }
+        if f.model_revision != super::MODEL_REVISION {
+            return Err(bad(format!(
+                "written by a build with simulation-model revision {}; this build has revision \
+                 {} and its condition ids differ; run `axlelife conditions` again with this build",
+                f.model_revision,
+                super::MODEL_REVISION
             )));
         }
         let mut seen = std::collections::BTreeSet::new();

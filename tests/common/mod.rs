@@ -89,3 +89,85 @@ pub fn json_of(o: &Output) -> serde_json::Value {
     assert_eq!(o.status.code(), Some(0), "stderr: {}", stderr_of(o));
     serde_json::from_slice(&o.stdout).expect("JSON on stdout")
 }
+
+/// A small test route for the end-to-end tests with the real dynamics (one load state, a
+/// 20th-order polygon, tiny windows): `yaml()` writes it. The defaults are `route_run`'s; the
+/// other test binaries change what they need.
+#[derive(Clone)]
+pub struct SmallRoute {
+    pub name: &'static str,
+    pub seed: u64,
+    pub annual_km: f64,
+    pub polygon_grid_km: f64,
+    /// Growth table (km, amplitude mm) of the 20th-order polygon; `None`: no polygon.
+    pub polygon: Option<(Vec<f64>, Vec<f64>)>,
+    pub window_s: f64,
+    pub settle_s: f64,
+    /// name, length_km, speed_kmh, spectrum scale
+    pub segments: Vec<(&'static str, f64, f64, f64)>,
+    /// Rail roughness at this offset from the ISO 3095 limit, dB (absent: none).
+    pub roughness_db: Option<f64>,
+    /// Curve (radius m, hand) on every segment, no cant.
+    pub curve: Option<(f64, &'static str)>,
+}
+
+impl Default for SmallRoute {
+    fn default() -> Self {
+        SmallRoute {
+            name: "small",
+            seed: 7,
+            annual_km: 400_000.0,
+            polygon_grid_km: 100_000.0,
+            polygon: Some((vec![0.0, 100_000.0], vec![0.005, 0.08])),
+            window_s: 0.2,
+            settle_s: 0.15,
+            segments: vec![("line", 10.0, 250.0, 1.0)],
+            roughness_db: None,
+            curve: None,
+        }
+    }
+}
+
+impl SmallRoute {
+    /// The constant 80 µm polygon of a worn wheel (one polygon state).
+    pub fn worn_polygon() -> Option<(Vec<f64>, Vec<f64>)> {
+        Some((vec![0.0], vec![0.08]))
+    }
+
+    pub fn yaml(&self) -> String {
+        let list = |v: &[f64]| {
+            let items: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+            format!("[{}]", items.join(", "))
+        };
+        let mut s = format!(
+            "name: {}\nvehicle: crh-paper\nbearing: tbu-130x240x160\ntrack: crts2-slab\nseed: {}\n\
+             service: {{annual_km: {}, design_life_km: 2000000}}\n\
+             load_states:\n  - {{name: full, payload_kg: 6000, share: 1}}\n\
+             wheels:\n  reprofiling_interval_km: 100000\n  polygon_grid_km: {}\n",
+            self.name, self.seed, self.annual_km, self.polygon_grid_km
+        );
+        if let Some((km, mm)) = &self.polygon {
+            s.push_str(&format!(
+                "  polygon:\n    - {{order: 20, km: {}, amplitude_mm: {}}}\n",
+                list(km),
+                list(mm)
+            ));
+        }
+        s.push_str(&format!(
+            "simulation: {{window_s: {}, settle_s: {}, output_rate_hz: 4000}}\nsegments:\n",
+            self.window_s, self.settle_s
+        ));
+        for (n, l, v, k) in &self.segments {
+            s.push_str(&format!(
+                "  - name: {n}\n    length_km: {l}\n    speed_kmh: {v}\n{}    irregularity: {{spectrum: cn-hsr-ballastless, scale: {k}{}}}\n",
+                self.curve
+                    .map(|(r, hand)| format!("    curve_radius_m: {r}\n    curve_hand: {hand}\n"))
+                    .unwrap_or_default(),
+                self.roughness_db
+                    .map(|db| format!(", rail_roughness: {{offset_db: {db}}}"))
+                    .unwrap_or_default()
+            ));
+        }
+        s
+    }
+}
