@@ -433,10 +433,10 @@ impl Dynamics for CoupledModel {
                     let d = [uj[0] - qb[0], uj[1] - qb[1], uj[2] - qb[2]];
                     let k = Self::bearing_index(i, j, s);
                     let fj = journal_force(&self.bearing, s, d, cage, &op, &mut self.bearings[k]);
-                    // O(1) guard: a non-finite (NaN fails the comparison) or absurd force.
+                    // O(1) guard: a non-finite or absurd force; the first fault is kept.
                     let sum = fj[0].abs() + fj[1].abs() + fj[2].abs();
-                    // NaN fails the comparison too.
-                    if sum.is_nan() || sum > BEARING_FORCE_LIMIT_N && self.bearing_fault.is_none() {
+                    if self.bearing_fault.is_none() && (sum.is_nan() || sum > BEARING_FORCE_LIMIT_N)
+                    {
                         self.bearing_fault = Some(BearingFault { k, d, force: fj });
                     }
                     self.journal_forces[k] = fj;
