@@ -120,6 +120,7 @@ pub fn route_yaml(data: &[u8]) {
         track,
         segment_files,
         input_digest: "0".repeat(64),
+        content_digest: "0".repeat(64),
     };
     let _ = crate::route::expand::expand(&inputs);
 }

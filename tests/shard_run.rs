@@ -362,7 +362,35 @@ fn merge_refuses_a_route_changed_since_conditions() {
             "out",
         ],
     );
-    r.bad_input(&["small-shard", "changed since", "input digest"]);
+    r.bad_input(&["small-shard", "changed since", "content digest"]);
+    // A comment and a layout change leave the content (and the stored results) valid: merged,
+    // with a note.
+    let edited = format!(
+        "# reviewed 2026-12-13\n{}",
+        route(11).replace("seed: 11", "seed:   11")
+    );
+    write_file(d.path(), "small.yaml", &edited);
+    let r = run_in(
+        d.path(),
+        &[
+            "merge",
+            "plan.json",
+            "--store",
+            f.store.to_str().unwrap(),
+            "--out",
+            "out",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stderr.contains("comments or layout"), "{}", r.stderr);
+    // The same results; only the recorded input digest (of the new text) differs.
+    let merged: Value = serde_json::from_str(
+        &std::fs::read_to_string(d.path().join("out/small-shard/report.json")).unwrap(),
+    )
+    .unwrap();
+    let single: Value = serde_json::from_str(&f.single).unwrap();
+    assert_eq!(merged["bearings"], single["bearings"]);
+    assert_ne!(merged["input_digest"], single["input_digest"]);
 }
 
 #[test]
@@ -708,9 +736,24 @@ fn merge_of_an_interval_sweep_writes_the_plan_that_plan_writes() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let r = run_in(
         d.path(),
-        &["merge", "sweep.json", "--store", "store", "--out", "merged"],
+        &[
+            "merge",
+            "sweep.json",
+            "--store",
+            "store",
+            "--out",
+            "merged",
+            "--junit",
+            "merged.xml",
+        ],
     );
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    // JUnit: one suite per route, named <rule set>.<route>, with the rules of the conditions file.
+    let xml = std::fs::read_to_string(d.path().join("merged.xml")).unwrap();
+    assert!(xml.starts_with("<?xml"), "{xml}");
+    assert_eq!(xml.matches("<testsuite ").count(), 1, "{xml}");
+    assert!(xml.contains(".small-shard\""), "{xml}");
+    assert!(xml.contains("failures=\"0\""), "{xml}");
     assert!(r.stdout.contains("recommended interval"), "{}", r.stdout);
     let merged = d.path().join("merged/small-shard-plan/plan.json");
     assert!(merged.is_file(), "{}", r.stdout);
@@ -759,6 +802,61 @@ fn merge_of_an_interval_sweep_writes_the_plan_that_plan_writes() {
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(r.stderr.contains("needs rules"), "{}", r.stderr);
+    run_in(
+        d.path(),
+        &[
+            "merge",
+            "norules.json",
+            "--store",
+            "store",
+            "--out",
+            "bare2",
+            "--junit",
+            "x.xml",
+        ],
+    )
+    .bad_input(&["--junit", "needs rules"]);
+    assert!(!d.path().join("bare2").exists());
     assert!(d.path().join("bare/small-shard/report.json").is_file());
     assert!(!d.path().join("bare/small-shard-plan").exists());
+}
+
+#[test]
+fn merge_deletes_abandoned_temporary_files_and_keeps_young_ones() {
+    let store = store_without("temp-store", &[]);
+    let old = store.join(".abc.json.tmp.node7.4242.1f.0");
+    let young = store.join(".def.json.tmp.node7.4243.2f.0");
+    std::fs::write(&old, "half an entry").unwrap();
+    std::fs::write(&young, "half an entry").unwrap();
+    let two_hours_ago = std::time::SystemTime::now() - std::time::Duration::from_secs(7200);
+    std::fs::File::options()
+        .write(true)
+        .open(&old)
+        .unwrap()
+        .set_modified(two_hours_ago)
+        .unwrap();
+    let f = fixture();
+    let r = run_in(
+        f.dir.path(),
+        &[
+            "merge",
+            f.plan.to_str().unwrap(),
+            "--store",
+            store.to_str().unwrap(),
+            "--out",
+            f.dir.path().join("temp-out").to_str().unwrap(),
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("1 older than 60 min deleted, 1 younger kept"),
+        "{}",
+        r.stderr
+    );
+    assert!(!old.exists());
+    assert!(young.exists());
+    assert_same_report(
+        &std::fs::read_to_string(f.dir.path().join("temp-out/small-shard/report.json")).unwrap(),
+    );
 }

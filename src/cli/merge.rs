@@ -37,6 +37,10 @@ pub struct MergeArgs {
     /// Format of the rule tables on stdout.
     #[arg(long, value_enum, default_value = "text")]
     pub format: crate::rules::Format,
+    /// With rules (here or in the conditions file): also write JUnit XML, one test suite per
+    /// route (`<rule set>.<route>`), one test case per rule × scope.
+    #[arg(long)]
+    pub junit: Option<PathBuf>,
 }
 
 pub fn run(a: MergeArgs) -> crate::Result<u8> {
@@ -49,6 +53,11 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
     };
     let store = super::run_conditions::absolute(&a.store)?;
     let out = super::run_conditions::absolute(&a.out)?;
+    let junit = a
+        .junit
+        .as_ref()
+        .map(|p| super::run_conditions::absolute(p))
+        .transpose()?;
     if !store.is_dir() {
         return Err(Error::Input(vec![crate::error::InputError::new(format!(
             "--store {}: no such directory",
@@ -61,20 +70,40 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
         (None, Some(r)) => Some(crate::rules::load(r)?),
         (None, None) => None,
     };
+    if junit.is_some() && rules.is_none() {
+        return Err(Error::Input(vec![crate::error::InputError::new(
+            "--junit needs rules: give --rules, or write the conditions file with \
+             `axlelife conditions … --rules FILE`",
+        )
+        .field("--junit")]));
+    }
     // Every route as it is now: refuse stale results.
     let mut inputs = Vec::with_capacity(plan.routes.len());
     let mut stale = Vec::new();
     for r in &plan.routes {
         let i = route::load(&r.route)?;
-        if i.input_digest != r.input_digest {
+        // What the inputs mean decides; a text-only edit (comments, layout) is only noted.
+        let (then, now) = match &r.content_digest {
+            Some(c) => (c.as_str(), i.content_digest.as_str()),
+            None => (r.input_digest.as_str(), i.input_digest.as_str()),
+        };
+        if then != now {
             stale.push(crate::error::InputError::new(format!(
-                "route {} ({}) changed since `axlelife conditions` (input digest {} then, {} now); \
-                 its stored results may be stale: run `axlelife conditions` and the shards again",
+                "route {} ({}) changed since `axlelife conditions` (content digest {} then, {} \
+                 now); its stored results may be stale: run `axlelife conditions` and the shards \
+                 again",
                 r.name,
                 r.route,
-                &r.input_digest[..16],
-                &i.input_digest[..16]
+                &then[..16.min(then.len())],
+                &now[..16.min(now.len())]
             )));
+        } else if i.input_digest != r.input_digest {
+            eprintln!(
+                "note: route {} ({}): its files' text changed since `axlelife conditions` \
+                 (comments or layout), their content did not; the report records the new input \
+                 digest",
+                r.name, r.route
+            );
         }
         inputs.push(i);
     }
@@ -107,24 +136,20 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
         }
         return Ok(super::EXIT_ERROR);
     }
-    let leftovers = std::fs::read_dir(&store)
-        .map(|d| {
-            d.filter_map(|e| e.ok())
-                .filter(|e| {
-                    let n = e.file_name().to_string_lossy().into_owned();
-                    n.starts_with('.') && n.contains(".tmp.")
-                })
-                .count()
-        })
-        .unwrap_or(0);
-    if leftovers > 0 {
+    // Temporary files of killed writes: never read; deleted once certainly abandoned.
+    let (removed, kept) =
+        crate::route::cache::remove_stale_temp_files(&store, crate::route::cache::STALE_TEMP_AGE);
+    if removed + kept > 0 {
         eprintln!(
-            "note: {leftovers} temporary files of interrupted writes in {}; they are never read \
-             and can be deleted when no task runs",
-            store.display()
+            "note: {} temporary files of interrupted writes in {}: {removed} older than {} min \
+             deleted, {kept} younger kept (a task may still be writing them; they are never read)",
+            removed + kept,
+            store.display(),
+            crate::route::cache::STALE_TEMP_AGE.as_secs() / 60
         );
     }
     let mut code = super::EXIT_OK;
+    let mut outcomes = Vec::new();
     for (r, inputs) in plan.routes.iter().zip(&inputs) {
         let exp = route::expand::expand(inputs)?;
         let mut res = Vec::with_capacity(exp.ids.len());
@@ -169,8 +194,10 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
             dir.display()
         );
         if let Some(set) = &rules {
-            let c = super::check::check_and_print(set, &report, a.format, None)?;
-            code = code.max(c);
+            let outcome = crate::rules::evaluate(set, &report)?;
+            print!("{}", crate::rules::render(&outcome, a.format));
+            code = code.max(outcome.exit_code());
+            outcomes.push(outcome);
         }
         // An interval sweep (`conditions --intervals-km`): the maintenance plan as `plan` writes
         // it, from the same stored results.
@@ -201,6 +228,10 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
             )?;
             code = code.max(super::plan::exit_code(&plan));
         }
+    }
+    if let Some(p) = &junit {
+        crate::report_io::write_atomic(p, crate::rules::junit_xml_routes(&outcomes).as_bytes())?;
+        println!("wrote {}", p.display());
     }
     Ok(code)
 }

@@ -63,6 +63,11 @@ pub struct RouteInputs {
     pub segment_files: Vec<Option<ReferencedFile>>,
     /// SHA-256 over every input file's bytes and the tool version.
     pub input_digest: String,
+    /// SHA-256 over what the files *mean*: the canonical JSON of the parsed route, vehicle,
+    /// bearing and track, the referenced CSV files' digests, the tool version and the model
+    /// revision. Unchanged by comments, formatting, key order or `250` vs `250.0`; `merge`
+    /// compares it, so a comment edit between `conditions` and `merge` is not a stale result.
+    pub content_digest: String,
 }
 
 fn looks_like_path(s: &str) -> bool {
@@ -163,6 +168,22 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
         h.update(f.sha256.as_bytes());
     }
     let input_digest = hex(&h.finalize());
+    let mut h = Sha256::new();
+    h.update(format!("axlelife {TOOL_VERSION} model {MODEL_REVISION}\n").as_bytes());
+    for json in [
+        serde_json::to_string(&route.value),
+        serde_json::to_string(&vehicle.value),
+        serde_json::to_string(&bearing.value),
+        serde_json::to_string(&track.value),
+    ] {
+        let json = json.map_err(|e| Error::Other(format!("canonical JSON of an input: {e}")))?;
+        h.update((json.len() as u64).to_le_bytes());
+        h.update(json.as_bytes());
+    }
+    for f in segment_files.iter().flatten() {
+        h.update(f.sha256.as_bytes());
+    }
+    let content_digest = hex(&h.finalize());
     Ok(RouteInputs {
         route,
         vehicle,
@@ -170,6 +191,7 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
         track,
         segment_files,
         input_digest,
+        content_digest,
     })
 }
 

@@ -10,7 +10,7 @@
 //! relative paths in the routes and in the conditions' measured profiles are relative to it;
 //! `run-conditions` and `merge` change into it when it exists), `cost_unit`, `total_cost_s`,
 //! `rules` (optional rule file for `merge`), `routes` (per route: `name`, `route` as given, its
-//! `input_digest`, `reprofiling_interval_km`, the swept `intervals_km` or null, the sorted
+//! `input_digest` and `content_digest`, `reprofiling_interval_km`, the swept `intervals_km` or null, the sorted
 //! `condition_ids` it needs and their `cost_s`) and `conditions` (sorted by id, each once across
 //! all routes: `id`, `seed`, `steps`, `cost_s` and the full `condition`, so a task needs neither
 //! the route files nor an expansion). A reader checks `kind` first, so the maintenance plan of
@@ -51,8 +51,13 @@ pub struct PlannedRoute {
     pub name: String,
     /// The route argument as given to `conditions` (built-in name or path relative to `cwd`).
     pub route: String,
-    /// [`RouteInputs::input_digest`] when `conditions` ran; `merge` refuses a route that changed.
+    /// [`RouteInputs::input_digest`] (file bytes) when `conditions` ran.
     pub input_digest: String,
+    /// [`RouteInputs::content_digest`] (parsed content) when `conditions` ran: `merge` refuses a
+    /// route whose content changed. Absent in files from before it existed: then `merge`
+    /// compares `input_digest`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub content_digest: Option<String>,
     /// The route file's own reprofiling interval (the interval of its report), km.
     pub reprofiling_interval_km: f64,
     /// Intervals of a sweep (`--intervals-km`), or null.
@@ -151,6 +156,7 @@ pub fn build(
             name,
             route: r.arg.clone(),
             input_digest: r.inputs.input_digest.clone(),
+            content_digest: Some(r.inputs.content_digest.clone()),
             reprofiling_interval_km: r.inputs.route.value.wheels.reprofiling_interval_km,
             intervals_km: intervals_km.map(<[f64]>::to_vec),
             condition_ids: ids.into_iter().collect(),

@@ -46,15 +46,39 @@ fn message(c: &Check) -> String {
     )
 }
 
-/// The JUnit document as text.
+/// The JUnit document as text: one test suite named after the rule set.
 pub fn junit_xml(o: &Outcome) -> String {
-    let s = o.summary();
-    let suite = esc(&o.rules_name);
+    document(&[(o.rules_name.clone(), o)])
+}
+
+/// One JUnit document for the outcomes of several routes (`axlelife merge --junit`): one test
+/// suite per route, named `<rule set>.<route>`.
+pub fn junit_xml_routes(outcomes: &[Outcome]) -> String {
+    let suites: Vec<(String, &Outcome)> = outcomes
+        .iter()
+        .map(|o| (format!("{}.{}", o.rules_name, o.route), o))
+        .collect();
+    document(&suites)
+}
+
+fn document(suites: &[(String, &Outcome)]) -> String {
+    let (checks, failed) = suites.iter().fold((0, 0), |(c, f), (_, o)| {
+        let s = o.summary();
+        (c + s.checks, f + s.failed)
+    });
     let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     x.push_str(&format!(
-        "<testsuites name=\"axlelife check\" tests=\"{}\" failures=\"{}\" errors=\"0\">\n",
-        s.checks, s.failed
+        "<testsuites name=\"axlelife check\" tests=\"{checks}\" failures=\"{failed}\" errors=\"0\">\n"
     ));
+    for (name, o) in suites {
+        suite(&mut x, &esc(name), o);
+    }
+    x.push_str("</testsuites>\n");
+    x
+}
+
+fn suite(x: &mut String, suite: &str, o: &Outcome) {
+    let s = o.summary();
     x.push_str(&format!(
         "  <testsuite name=\"{suite}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"0\" time=\"0\">\n",
         s.checks, s.failed
@@ -89,8 +113,7 @@ pub fn junit_xml(o: &Outcome) -> String {
             )),
         }
     }
-    x.push_str("  </testsuite>\n</testsuites>\n");
-    x
+    x.push_str("  </testsuite>\n");
 }
 
 /// Write the JUnit file atomically.

@@ -21,7 +21,7 @@ pub mod report_file;
 pub mod spec;
 
 pub use evaluate::{evaluate, exceedance, Check, Outcome, Summary, Verdict};
-pub use junit::{junit_xml, write_junit};
+pub use junit::{junit_xml, junit_xml_routes, write_junit};
 pub use render::{render, Format};
 pub use report_file::{read_report, report_from_str};
 pub use spec::{

@@ -1,0 +1,82 @@
+//! The example outputs committed in `reports/` (see reports/README.md) must match the current
+//! model revision and route files, and still give their stated verdicts: otherwise they would
+//! show users results this build does not produce.
+
+mod common;
+use axlelife::route::{self, MODEL_REVISION};
+use serde_json::Value;
+
+const ROUTE: &str = "profiles/routes/reference-hsr.yaml";
+const REGENERATE: &str = "regenerate with the commands in reports/README.md and commit them";
+
+fn read(path: &str) -> Value {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap()
+}
+
+#[test]
+fn committed_examples_match_this_build_and_the_route_files() {
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
+    let inputs = route::load(ROUTE).unwrap();
+    for (path, kind) in [
+        ("reports/reference-hsr/report.json", "report"),
+        ("reports/reference-hsr-plan/plan.json", "plan"),
+    ] {
+        let v = read(path);
+        assert_eq!(
+            v["tool"]["model_revision"], MODEL_REVISION,
+            "{path} was made by another model revision: {REGENERATE}"
+        );
+        assert_eq!(
+            v["input_digest"].as_str(),
+            Some(inputs.input_digest.as_str()),
+            "{path}: the route or a component file changed since it was made: {REGENERATE}"
+        );
+        assert_eq!(
+            v["route"].as_str().or(v["route"]["name"].as_str()),
+            Some("reference-hsr")
+        );
+        // The typed contracts read them (unknown fields are errors there).
+        let text = serde_json::to_string(&v).unwrap();
+        match kind {
+            "report" => {
+                serde_json::from_str::<axlelife::report::Report>(&text).unwrap();
+            }
+            _ => {
+                serde_json::from_str::<axlelife::plan::Plan>(&text).unwrap();
+            }
+        }
+    }
+}
+
+#[test]
+fn committed_examples_give_the_verdicts_reports_readme_states() {
+    // run --rules multiple-unit-guideline: no failure (3 warnings) → exit 0.
+    let r = common::axlelife(&[
+        "check",
+        "reports/reference-hsr/report.json",
+        "--rules",
+        "multiple-unit-guideline",
+    ]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stdout
+            .contains("31 checks, 28 passed, 0 failed, 3 warnings"),
+        "{}",
+        r.stdout
+    );
+    let report = read("reports/reference-hsr/report.json");
+    assert_eq!(report["worst_bearing"], "axlebox3_left");
+    // The plan's recommendation.
+    let plan = read("reports/reference-hsr-plan/plan.json");
+    assert_eq!(plan["recommended_interval_km"], 150000.0);
+    assert_eq!(
+        plan["limiting_rules"],
+        serde_json::json!(["polygon-fatigue-stress"])
+    );
+    let md = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/reference-hsr/report.md"),
+    )
+    .unwrap();
+    assert!(md.contains("axlebox3_left"));
+}
