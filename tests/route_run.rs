@@ -304,6 +304,61 @@ fn l10_falls_with_speed_irregularity_and_polygon_amplitude() {
 }
 
 #[test]
+fn wheel_rail_forces_balance_the_weight_and_a_worn_polygon_at_350_loses_contact() {
+    // Reference: on straight track the mean normal force of the eight wheels carries the whole
+    // car (body 33 786 + 2 bogies × 2056 + 4 wheelsets × 1627 + 8 axle boxes × 60 kg, Table 1
+    // and the crh-paper defaults) plus the 6000 kg payload: (44 886 + 6000) kg × g / 8. Over a
+    // 0.2 s window the change of vertical momentum bounds the difference; 0.5 % allowed (the
+    // normal force is also tilted by the tread contact angle, cos ≈ 0.999).
+    let g = axlelife::bearing::geometry::G;
+    let static_wheel_n = (33_786.0 + 2.0 * 2056.0 + 4.0 * 1627.0 + 8.0 * 60.0 + 6000.0) * g / 8.0;
+    let route = |v: f64, worn: bool| Small {
+        segments: vec![("line", 10.0, v, 1.0)],
+        polygon: if worn { Small::worn_polygon() } else { None },
+        ..Small::default()
+    };
+    let info = |o: &Out| o.json["conditions"][0]["wheel_rail"].clone();
+    let round = info(&run_route(&route(250.0, false), &[]));
+    let mean = round["mean_normal_force_n"].as_f64().unwrap();
+    assert!(
+        (mean / static_wheel_n - 1.0).abs() < 0.005,
+        "mean {mean} N against {static_wheel_n} N"
+    );
+    // Round wheels at 250 km/h: the wheels stay on the rail.
+    assert_eq!(round["max_contact_loss_pct"], 0.0, "{round}");
+    assert!(
+        round["min_normal_force_n"].as_f64().unwrap() > 0.3 * static_wheel_n,
+        "{round}"
+    );
+    // 80 µm 20th-order polygon at 350 km/h (673 Hz): the wheels leave the rail and land again
+    // (min 0, peaks well above twice the static load); the readable reports say so.
+    let o = run_route(&route(350.0, true), &[]);
+    let worn = info(&o);
+    assert!(
+        worn["max_contact_loss_pct"].as_f64().unwrap() > 0.0,
+        "{worn}"
+    );
+    assert_eq!(worn["min_normal_force_n"], 0.0, "{worn}");
+    assert_eq!(worn["max_unloading_ratio"], 1.0, "{worn}");
+    assert!(worn["max_dynamic_factor"].as_f64().unwrap() > 2.0, "{worn}");
+    let mean = worn["mean_normal_force_n"].as_f64().unwrap();
+    assert!(
+        (mean / static_wheel_n - 1.0).abs() < 0.02,
+        "worn mean {mean} N"
+    );
+    let md = std::fs::read_to_string(out_dir(&o).join("report.md")).unwrap();
+    assert!(
+        md.contains("A wheel loses contact with the rail in 1 of 1 conditions"),
+        "{md}"
+    );
+    let csv = std::fs::read_to_string(out_dir(&o).join("conditions.csv")).unwrap();
+    assert!(
+        csv.lines().next().unwrap().contains("max_contact_loss_pct"),
+        "{csv}"
+    );
+}
+
+#[test]
 fn rail_roughness_raises_the_roller_loads_and_lowers_l10() {
     // Round wheels, 300 km/h: the geometry spectrum alone against the same sample with the ISO
     // 3095 limit roughness below its 2 m shortest wavelength (as the paper's track cases).

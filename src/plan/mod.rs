@@ -84,6 +84,14 @@ pub struct IntervalResult {
     pub replacement_bearing: String,
     /// Largest damage (fraction of L10) per reprofiling cycle of the eight bearings.
     pub worst_damage_per_reprofiling_cycle: f64,
+    /// Largest share of a condition's window in which a wheel has no contact with the rail, %,
+    /// over this interval's conditions (absent for results from before model revision 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_wheel_contact_loss_pct: Option<f64>,
+    /// `max_contact_loss_pct` of the interval's conditions averaged with their distance weights:
+    /// roughly the share of running in which the worst wheel of the car is off the rail, %.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mean_wheel_contact_loss_pct: Option<f64>,
     /// Polygon states of the reprofiling cycle (growth law) and their quadrature weights.
     pub polygon_states: Vec<PolygonState>,
     /// Conditions this interval uses.
@@ -203,6 +211,19 @@ fn rule_results(rules: &RuleSet, outcome: &Outcome) -> Vec<RuleResult> {
 }
 
 /// The interval result of one report and its rule outcome.
+/// `f(wheel–rail info, weight km)` of every condition of a report, or `None` when a condition
+/// has no wheel data.
+fn wheel_rail(
+    report: &Report,
+    f: impl Fn(&crate::report::WheelRailInfo, f64) -> f64,
+) -> Option<Vec<f64>> {
+    report
+        .conditions
+        .iter()
+        .map(|c| c.wheel_rail.as_ref().map(|w| f(w, c.weight_km)))
+        .collect()
+}
+
 pub fn interval_result(
     report: &Report,
     rules: &RuleSet,
@@ -252,6 +273,10 @@ pub fn interval_result(
             .iter()
             .map(|b| b.damage_per_reprofiling_cycle)
             .fold(0.0, f64::max),
+        max_wheel_contact_loss_pct: wheel_rail(report, |w, _| w.max_contact_loss_pct)
+            .map(|v| v.into_iter().fold(0.0, f64::max)),
+        mean_wheel_contact_loss_pct: wheel_rail(report, |w, km| w.max_contact_loss_pct * km)
+            .map(|v| v.iter().sum::<f64>() / report.route.design_life_km),
         polygon_states: nodes
             .iter()
             .map(|n| PolygonState {

@@ -47,13 +47,16 @@ pub fn markdown(p: &Plan) -> String {
     );
     let _ = writeln!(
         s,
-        "| interval km | passes | worst bearing | worst L10 km | L10 years | ISO 281 L10 km | replacement km | replacement years | damage / cycle | failed rules | warnings |"
+        "| interval km | passes | worst bearing | worst L10 km | L10 years | ISO 281 L10 km | replacement km | replacement years | damage / cycle | wheel off the rail, % (distance-weighted) | failed rules | warnings |"
     );
-    let _ = writeln!(s, "|---:|:---:|---|---:|---:|---:|---:|---:|---:|---|---|");
+    let _ = writeln!(
+        s,
+        "|---:|:---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|"
+    );
     for r in &p.intervals {
         let _ = writeln!(
             s,
-            "| {:.0} | {} | {} | {} | {:.1} | {} | {} | {:.1} | {:.3e} | {} | {} |",
+            "| {:.0} | {} | {} | {} | {:.1} | {} | {} | {:.1} | {:.3e} | {} | {} | {} |",
             r.interval_km,
             if r.passes { "yes" } else { "**no**" },
             r.worst_bearing,
@@ -63,6 +66,8 @@ pub fn markdown(p: &Plan) -> String {
             e3(r.replacement_km),
             r.replacement_years,
             r.worst_damage_per_reprofiling_cycle,
+            r.mean_wheel_contact_loss_pct
+                .map_or("–".into(), |v| format!("{v:.2}")),
             r.failed_rules.join(", "),
             r.warning_rules.join(", ")
         );
@@ -205,12 +210,12 @@ pub fn html(p: &Plan) -> String {
     );
     let _ = write!(
         body,
-        "<h2>Intervals</h2><table><tr><th>interval km</th><th>passes</th><th>worst bearing</th><th>worst L10 km</th><th>replacement km</th><th>replacement years</th><th>damage / cycle</th><th>failed rules</th><th>warnings</th></tr>"
+        "<h2>Intervals</h2><table><tr><th>interval km</th><th>passes</th><th>worst bearing</th><th>worst L10 km</th><th>replacement km</th><th>replacement years</th><th>damage / cycle</th><th>wheel off the rail, % (distance-weighted)</th><th>failed rules</th><th>warnings</th></tr>"
     );
     for r in &p.intervals {
         let _ = write!(
             body,
-            "<tr><td>{:.0}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.3e}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td>{:.0}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.3e}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
             r.interval_km,
             if r.passes { "yes" } else { "<b>no</b>" },
             esc(&r.worst_bearing),
@@ -218,6 +223,8 @@ pub fn html(p: &Plan) -> String {
             e3(r.replacement_km),
             r.replacement_years,
             r.worst_damage_per_reprofiling_cycle,
+            r.mean_wheel_contact_loss_pct
+                .map_or("–".into(), |v| format!("{v:.2}")),
             esc(&r.failed_rules.join(", ")),
             esc(&r.warning_rules.join(", "))
         );
@@ -257,6 +264,14 @@ pub fn table(p: &Plan) -> Table {
         .f(
             "worst_damage_per_reprofiling_cycle",
             col(&|r| r.worst_damage_per_reprofiling_cycle),
+        )
+        .f(
+            "max_wheel_contact_loss_pct",
+            col(&|r| r.max_wheel_contact_loss_pct.unwrap_or(f64::NAN)),
+        )
+        .f(
+            "mean_wheel_contact_loss_pct",
+            col(&|r| r.mean_wheel_contact_loss_pct.unwrap_or(f64::NAN)),
         )
         .u(
             "failed_rules",

@@ -134,6 +134,7 @@ pub fn sample_report() -> Report {
             curve_radius_m: None,
             dipped_joint_spacing_m: None,
             max_damage_per_km: 1e-9,
+            wheel_rail: None,
             seed: 1,
             speed_kmh: 300.0,
             weight_km: 2_400_000.0,

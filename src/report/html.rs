@@ -272,6 +272,9 @@ pub fn render(r: &Report) -> String {
         r.conditions.len(),
         esc(&r.worst_bearing)
     );
+    if let Some(text) = r.wheel_rail_summary() {
+        let _ = write!(body, "<h2>Wheel–rail contact</h2><p>{}</p>", esc(&text));
+    }
     // Plots.
     let l10: Vec<(String, f64)> = r
         .bearings

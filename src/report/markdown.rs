@@ -85,16 +85,19 @@ pub fn render(r: &Report) -> String {
             let _ = writeln!(s, "| {} | {:.2} |", d.name, 100.0 * d.share);
         }
     }
+    if let Some(text) = r.wheel_rail_summary() {
+        let _ = writeln!(s, "\n## Wheel–rail contact\n\n{text}");
+    }
     let _ = writeln!(s, "\n## Conditions\n");
     let _ = writeln!(
         s,
-        "| id | segment | load | polygon km | amplitude mm | speed km/h | weight km | max damage per km |"
+        "| id | segment | load | polygon km | amplitude mm | speed km/h | weight km | max damage per km | min wheel load kN | contact loss % |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
     for c in &r.conditions {
         let _ = writeln!(
             s,
-            "| `{}` | {}{} | {} | {:.0} | {:.4} | {:.0} | {:.1} | {:.3e} |",
+            "| `{}` | {}{} | {} | {:.0} | {:.4} | {:.0} | {:.1} | {:.3e} | {} | {} |",
             c.id,
             c.segment,
             if c.dipped_joint_spacing_m.is_some() {
@@ -107,7 +110,14 @@ pub fn render(r: &Report) -> String {
             c.polygon_amplitude_mm,
             c.speed_kmh,
             c.weight_km,
-            c.max_damage_per_km
+            c.max_damage_per_km,
+            c.wheel_rail.as_ref().map_or("–".into(), |w| format!(
+                "{:.1}",
+                w.min_normal_force_n / 1e3
+            )),
+            c.wheel_rail
+                .as_ref()
+                .map_or("–".into(), |w| format!("{:.2}", w.max_contact_loss_pct)),
         );
     }
     let _ = writeln!(

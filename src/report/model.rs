@@ -88,6 +88,33 @@ pub struct ConditionInfo {
     pub dipped_joint_spacing_m: Option<f64>,
     /// Largest damage per km (raceway method) of the eight bearings in this condition, 1/km.
     pub max_damage_per_km: f64,
+    /// Normal wheel–rail forces of the eight wheels in this condition (absent in reports from
+    /// before model revision 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel_rail: Option<WheelRailInfo>,
+}
+
+/// Normal (vertical) wheel–rail forces of one condition, over its evaluated window, sampled at
+/// the observer rate: the extremes over the eight wheels. Contact loss (a wheel off the rail)
+/// means the bearing loads of the condition come from impacts when the wheel lands again.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WheelRailInfo {
+    /// Smallest normal force of any wheel, N (0: contact lost).
+    pub min_normal_force_n: f64,
+    /// Largest normal force of any wheel, N.
+    pub max_normal_force_n: f64,
+    /// Mean normal force over the wheels and the window (the static wheel load on straight
+    /// track), N.
+    pub mean_normal_force_n: f64,
+    /// Largest wheel unloading ratio ΔQ/Q = (mean − min)/mean of any wheel (1: contact lost).
+    pub max_unloading_ratio: f64,
+    /// Largest dynamic factor max/mean of any wheel.
+    pub max_dynamic_factor: f64,
+    /// Largest share of the window in which a wheel has no contact, %.
+    pub max_contact_loss_pct: f64,
+    /// The wheel with the largest unloading ratio, `wheel{1..4}_{left|right}`.
+    pub worst_wheel: String,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -208,4 +235,63 @@ pub struct Timing {
     pub threads: usize,
     /// Cache entries that failed their checksum and were recomputed.
     pub corrupt_cache_entries: Vec<String>,
+}
+
+impl Report {
+    /// One sentence on wheel–rail contact over the conditions (for the readable reports), or
+    /// `None` when the report has no wheel data (made before model revision 2).
+    pub fn wheel_rail_summary(&self) -> Option<String> {
+        let with: Vec<(&ConditionInfo, &WheelRailInfo)> = self
+            .conditions
+            .iter()
+            .filter_map(|c| c.wheel_rail.as_ref().map(|w| (c, w)))
+            .collect();
+        if with.is_empty() {
+            return None;
+        }
+        let max_u = with
+            .iter()
+            .map(|(_, w)| w.max_unloading_ratio)
+            .fold(0.0, f64::max);
+        let max_f = with
+            .iter()
+            .map(|(_, w)| w.max_dynamic_factor)
+            .fold(0.0, f64::max);
+        let lost: Vec<_> = with
+            .iter()
+            .filter(|(_, w)| w.max_contact_loss_pct > 0.0)
+            .collect();
+        let Some((c, w)) = lost.iter().max_by(|a, b| {
+            a.1.max_contact_loss_pct
+                .total_cmp(&b.1.max_contact_loss_pct)
+        }) else {
+            return Some(format!(
+                "No wheel loses contact with the rail in any condition: largest wheel unloading \
+                 ratio ΔQ/Q = {max_u:.2}, largest dynamic factor {max_f:.2}."
+            ));
+        };
+        let km: f64 = lost.iter().map(|(c, _)| c.weight_km).sum();
+        let total: f64 = with.iter().map(|(c, _)| c.weight_km).sum();
+        Some(format!(
+            "A wheel loses contact with the rail in {} of {} conditions ({:.1} % of the design \
+             life's distance); worst {} in condition {} ({}, {:.0} km/h, polygon {:.0} km since \
+             reprofiling, {:.3} mm): no contact for {:.1} % of the window, wheel load up to {:.0} kN \
+             ({:.1} × its mean). The bearing loads of these conditions are impact loads when the \
+             wheel lands again: they depend strongly on the polygon amplitudes and on the model's \
+             elastic (undamped) roller contacts, so check them against measured axle-box loads \
+             before relying on them. Largest dynamic factor over all conditions {max_f:.2}.",
+            lost.len(),
+            with.len(),
+            100.0 * km / total.max(f64::MIN_POSITIVE),
+            w.worst_wheel,
+            c.id,
+            c.segment,
+            c.speed_kmh,
+            c.polygon_mileage_km,
+            c.polygon_amplitude_mm,
+            w.max_contact_loss_pct,
+            w.max_normal_force_n / 1e3,
+            w.max_dynamic_factor,
+        ))
+    }
 }

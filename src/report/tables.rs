@@ -3,7 +3,7 @@
 //! CSV is written by hand (shortest round-trip floats, `,` separated, header line), Parquet with
 //! polars; both atomically.
 
-use super::Report;
+use super::{ConditionInfo, Report, WheelRailInfo};
 use crate::report_io::write_atomic;
 use crate::Error;
 use std::path::Path;
@@ -145,6 +145,17 @@ pub fn conditions(r: &Report) -> Table {
             "max_damage_per_km",
             c.iter().map(|x| x.max_damage_per_km).collect(),
         )
+        .f("min_normal_force_n", wheel(c, |w| w.min_normal_force_n))
+        .f("max_normal_force_n", wheel(c, |w| w.max_normal_force_n))
+        .f("max_unloading_ratio", wheel(c, |w| w.max_unloading_ratio))
+        .f("max_contact_loss_pct", wheel(c, |w| w.max_contact_loss_pct))
+}
+
+/// A wheel–rail column of the conditions table (NaN for reports without wheel data).
+fn wheel(c: &[ConditionInfo], f: impl Fn(&WheelRailInfo) -> f64) -> Vec<f64> {
+    c.iter()
+        .map(|x| x.wheel_rail.as_ref().map_or(f64::NAN, &f))
+        .collect()
 }
 
 /// Per-bearing (and per-row) life table: one row per bearing and row (row 0 = whole bearing).

@@ -429,6 +429,7 @@ pub fn aggregate(
                 curve_radius_m: c.curve_radius_m,
                 dipped_joint_spacing_m: c.joints.map(|j| j.spacing_m),
                 max_damage_per_km: worst,
+                wheel_rail: wheel_rail_info(&results[i].wheels),
             }
         })
         .collect();
@@ -469,5 +470,44 @@ pub fn aggregate(
             threads,
             corrupt_cache_entries: stats.corrupt.clone(),
         },
+    })
+}
+
+/// The extremes of a condition's eight wheels (None when the result has no wheel data).
+fn wheel_rail_info(wheels: &[crate::route::condition::WheelResult]) -> Option<WheelRailInfo> {
+    if wheels.is_empty() || wheels.iter().any(|w| w.samples == 0) {
+        return None;
+    }
+    let samples: u64 = wheels.iter().map(|w| w.samples).sum();
+    let unloading = |w: &crate::route::condition::WheelResult| {
+        let m = w.mean_normal_n();
+        if m > 0.0 {
+            (m - w.min_normal_n.max(0.0)) / m
+        } else {
+            1.0
+        }
+    };
+    let worst = wheels
+        .iter()
+        .max_by(|a, b| unloading(a).total_cmp(&unloading(b)))
+        .expect("eight wheels");
+    Some(WheelRailInfo {
+        min_normal_force_n: wheels
+            .iter()
+            .map(|w| w.min_normal_n)
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0),
+        max_normal_force_n: wheels.iter().map(|w| w.max_normal_n).fold(0.0, f64::max),
+        mean_normal_force_n: wheels.iter().map(|w| w.normal_sum_n).sum::<f64>() / samples as f64,
+        max_unloading_ratio: unloading(worst),
+        max_dynamic_factor: wheels
+            .iter()
+            .map(|w| w.max_normal_n / w.mean_normal_n().max(f64::MIN_POSITIVE))
+            .fold(0.0, f64::max),
+        max_contact_loss_pct: wheels
+            .iter()
+            .map(|w| 100.0 * w.contact_loss_samples as f64 / w.samples as f64)
+            .fold(0.0, f64::max),
+        worst_wheel: worst.id.clone(),
     })
 }

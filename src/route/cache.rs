@@ -151,6 +151,7 @@ mod tests {
             inner_loads_from_model: true,
             positions: vec![-1, 0, 1],
             bearings: Vec::new(),
+            wheels: Vec::new(),
             wall_time_s: 1.0,
         }
     }

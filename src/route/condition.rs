@@ -213,8 +213,51 @@ pub struct ConditionResult {
     pub positions: Vec<i64>,
     /// The eight bearings, `axlebox1_left` … `axlebox8_right`.
     pub bearings: Vec<BearingResult>,
+    /// The eight wheels' normal (vertical) wheel–rail forces over the window, `wheel1_left` …
+    /// `wheel4_right`.
+    pub wheels: Vec<WheelResult>,
     /// Wall time of the simulation, s (timing: not part of the report's byte identity).
     pub wall_time_s: f64,
+}
+
+/// Normal wheel–rail force of one wheel over the evaluated window (at the observer rate).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WheelResult {
+    pub id: String,
+    pub min_normal_n: f64,
+    pub max_normal_n: f64,
+    /// Σ normal force over the samples (mean = sum / samples).
+    pub normal_sum_n: f64,
+    /// Samples with no contact (normal force ≤ 0).
+    pub contact_loss_samples: u64,
+    pub samples: u64,
+}
+
+impl WheelResult {
+    fn new(id: String) -> Self {
+        WheelResult {
+            id,
+            min_normal_n: f64::INFINITY,
+            max_normal_n: f64::NEG_INFINITY,
+            normal_sum_n: 0.0,
+            contact_loss_samples: 0,
+            samples: 0,
+        }
+    }
+
+    #[inline]
+    fn add(&mut self, n: f64) {
+        self.min_normal_n = self.min_normal_n.min(n);
+        self.max_normal_n = self.max_normal_n.max(n);
+        self.normal_sum_n += n;
+        self.contact_loss_samples += u64::from(n <= 0.0);
+        self.samples += 1;
+    }
+
+    /// Mean normal force, N (the static wheel load on straight track).
+    pub fn mean_normal_n(&self) -> f64 {
+        self.normal_sum_n / self.samples.max(1) as f64
+    }
 }
 
 /// Channel indices of one bearing.
@@ -239,6 +282,9 @@ pub struct ConditionObserver {
     rainflow: Vec<[Vec<Rainflow<RollerSink>>; 2]>,
     scratch_in: [Vec<f64>; 2],
     scratch_out: [Vec<f64>; 2],
+    /// Normal-force channel of each wheel, and its accumulator.
+    wheel_channels: Vec<usize>,
+    wheels: Vec<WheelResult>,
 }
 
 fn find(names: &[String], n: &str) -> Result<usize, Error> {
@@ -329,7 +375,18 @@ impl ConditionObserver {
             });
             rainflow.push([new_rf(), new_rf()]);
         }
+        let mut wheel_channels = Vec::new();
+        let mut wheels = Vec::new();
+        for n in 1..=4 {
+            for side in ["left", "right"] {
+                let id = format!("wheel{n}_{side}");
+                wheel_channels.push(find(names, &format!("{id}_normal_force_n"))?);
+                wheels.push(WheelResult::new(id));
+            }
+        }
         Ok(ConditionObserver {
+            wheel_channels,
+            wheels,
             settle_s,
             half_t: settle_s + 0.5 * window_s,
             rev_per_sample,
@@ -347,8 +404,8 @@ impl ConditionObserver {
         self.channels.iter().all(|c| c.roller_inner.is_some())
     }
 
-    /// Close the rainflow counts and return the per-bearing results.
-    pub fn finish(self) -> Vec<BearingResult> {
+    /// Close the rainflow counts and return the per-bearing and per-wheel results.
+    pub fn finish(self) -> (Vec<BearingResult>, Vec<WheelResult>) {
         let mut results = self.results;
         for (res, rfs) in results.iter_mut().zip(self.rainflow) {
             for (row, rf_row) in rfs.into_iter().enumerate() {
@@ -360,7 +417,12 @@ impl ConditionObserver {
                 }
             }
         }
-        results
+        let mut wheels = self.wheels;
+        for w in wheels.iter_mut().filter(|w| w.samples == 0) {
+            // No sample (an empty window): finite values, so the entry serialises.
+            (w.min_normal_n, w.max_normal_n) = (0.0, 0.0);
+        }
+        (results, wheels)
     }
 }
 
@@ -371,6 +433,9 @@ impl Observer for ConditionObserver {
         }
         let half = usize::from(t >= self.half_t);
         let w = self.rev_per_sample;
+        for (acc, &i) in self.wheels.iter_mut().zip(&self.wheel_channels) {
+            acc.add(values[i]);
+        }
         for k in 0..self.channels.len() {
             let ch = &self.channels[k];
             let res = &mut self.results[k];
@@ -601,6 +666,7 @@ pub fn simulate_condition(
         }
     };
     let inner_from_model = run.observer.inner_from_model();
+    let (bearings, wheels) = run.observer.finish();
     Ok(ConditionResult {
         id: c.id(),
         tool_version: super::TOOL_VERSION.to_string(),
@@ -614,7 +680,8 @@ pub fn simulate_condition(
         output_rate_hz: run.output_rate_hz,
         inner_loads_from_model: inner_from_model,
         positions: run.positions,
-        bearings: run.observer.finish(),
+        bearings,
+        wheels,
         wall_time_s: run.wall_time_s,
     })
 }

@@ -26,8 +26,9 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// [`condition::Condition`]** (physics, integrator, observers, defaults that are not part of the
 /// condition): the version alone would let a development build reuse entries computed by older
 /// physics under the same version number. History: 1 = first revision with an explicit number
-/// (0.1.0, rail roughness and curve hand in route files).
-pub const MODEL_REVISION: u32 = 1;
+/// (0.1.0, rail roughness and curve hand in route files); 2 = condition results carry the wheels'
+/// normal wheel–rail forces (contact loss).
+pub const MODEL_REVISION: u32 = 2;
 
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {
