@@ -89,6 +89,13 @@ fn run_in(dir: &Path, args: &[&str]) -> common::Run {
     axlelife_in(dir, args)
 }
 
+/// A new directory holding the fixture's route as `small.yaml`.
+fn dir_with_route() -> tempfile::TempDir {
+    let d = tempfile::tempdir().unwrap();
+    write_file(d.path(), "small.yaml", &route(11));
+    d
+}
+
 /// A new store holding the single run's entries except `skip`.
 fn store_without(name: &str, skip: &[&str]) -> PathBuf {
     let f = fixture();
@@ -103,23 +110,28 @@ fn store_without(name: &str, skip: &[&str]) -> PathBuf {
     s
 }
 
-/// Merge `store` into a new folder and return the route's report.json.
-fn merge(store: &Path, out: &str) -> String {
+/// Merge `store` into the new folder `out` of the fixture directory.
+fn merge_run(store: &Path, out: &str) -> common::Run {
     let f = fixture();
     let out = f.dir.path().join(out);
-    let r = run_in(
+    let plan = f.plan.to_str().unwrap();
+    let (store, out) = (store.to_str().unwrap(), out.to_str().unwrap());
+    run_in(
         f.dir.path(),
-        &[
-            "merge",
-            f.plan.to_str().unwrap(),
-            "--store",
-            store.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ],
-    );
+        &["merge", plan, "--store", store, "--out", out],
+    )
+}
+
+/// Merge `store` into a new folder and return the route's report.json.
+fn merge(store: &Path, out: &str) -> String {
+    let r = merge_run(store, out);
     assert_eq!(r.code, 0, "stdout {}\nstderr {}", r.stdout, r.stderr);
-    std::fs::read_to_string(out.join("small-shard").join("report.json")).unwrap()
+    let report = fixture()
+        .dir
+        .path()
+        .join(out)
+        .join("small-shard/report.json");
+    std::fs::read_to_string(report).unwrap()
 }
 
 /// Byte identity up to the `timing` block (the report's last field); the timing block of a merge
@@ -343,25 +355,21 @@ fn merge_names_missing_and_corrupt_conditions_and_exits_2() {
 #[test]
 fn merge_refuses_a_route_changed_since_conditions() {
     let f = fixture();
-    let d = tempfile::tempdir().unwrap();
-    write_file(d.path(), "small.yaml", &route(11));
+    let d = dir_with_route();
     let r = run_in(
         d.path(),
         &["conditions", "small.yaml", "--out", "plan.json"],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
+    let merge_again = || {
+        let store = f.store.to_str().unwrap();
+        run_in(
+            d.path(),
+            &["merge", "plan.json", "--store", store, "--out", "out"],
+        )
+    };
     write_file(d.path(), "small.yaml", &route(12));
-    let r = run_in(
-        d.path(),
-        &[
-            "merge",
-            "plan.json",
-            "--store",
-            f.store.to_str().unwrap(),
-            "--out",
-            "out",
-        ],
-    );
+    let r = merge_again();
     r.bad_input(&["small-shard", "changed since", "content digest"]);
     // A comment and a layout change leave the content (and the stored results) valid: merged,
     // with a note.
@@ -370,17 +378,7 @@ fn merge_refuses_a_route_changed_since_conditions() {
         route(11).replace("seed: 11", "seed:   11")
     );
     write_file(d.path(), "small.yaml", &edited);
-    let r = run_in(
-        d.path(),
-        &[
-            "merge",
-            "plan.json",
-            "--store",
-            f.store.to_str().unwrap(),
-            "--out",
-            "out",
-        ],
-    );
+    let r = merge_again();
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(r.stderr.contains("comments or layout"), "{}", r.stderr);
     // The same results; only the recorded input digest (of the new text) differs.
@@ -704,8 +702,7 @@ fn kubernetes_manifest_parses_with_the_expected_kinds() {
 #[test]
 fn merge_of_an_interval_sweep_writes_the_plan_that_plan_writes() {
     let f = fixture();
-    let d = tempfile::tempdir().unwrap();
-    write_file(d.path(), "small.yaml", &route(11));
+    let d = dir_with_route();
     // Rules with an L10 floor: the plan needs rules (the conditions file records them).
     let r = run_in(
         d.path(),
@@ -835,18 +832,7 @@ fn merge_deletes_abandoned_temporary_files_and_keeps_young_ones() {
         .unwrap()
         .set_modified(two_hours_ago)
         .unwrap();
-    let f = fixture();
-    let r = run_in(
-        f.dir.path(),
-        &[
-            "merge",
-            f.plan.to_str().unwrap(),
-            "--store",
-            store.to_str().unwrap(),
-            "--out",
-            f.dir.path().join("temp-out").to_str().unwrap(),
-        ],
-    );
+    let r = merge_run(&store, "temp-out");
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(
         r.stderr
@@ -856,7 +842,9 @@ fn merge_deletes_abandoned_temporary_files_and_keeps_young_ones() {
     );
     assert!(!old.exists());
     assert!(young.exists());
-    assert_same_report(
-        &std::fs::read_to_string(f.dir.path().join("temp-out/small-shard/report.json")).unwrap(),
-    );
+    let report = fixture()
+        .dir
+        .path()
+        .join("temp-out/small-shard/report.json");
+    assert_same_report(&std::fs::read_to_string(report).unwrap());
 }
