@@ -4,9 +4,9 @@
 //!
 //! Tangential contact: the creep model (Kalker + Shen–Hedrick–Elkins, flange, inclined normal).
 
-use axlelife::config::{self, track::TrackSpec, BearingSpec, VehicleSpec};
-use axlelife::dynamics::coupled::{CoupledBuild, CoupledModel};
-use axlelife::dynamics::excitation_input::{round_wheels, SmoothRail};
+use axlelife::config::VehicleSpec;
+use axlelife::dynamics::coupled::{CoupledModel, Curve};
+use axlelife::dynamics::creep::WheelRailContactModel;
 use axlelife::dynamics::integrator::{
     choose_time_step, static_equilibrium, Dynamics, Zhai, DEFAULT_STEP_SAFETY,
 };
@@ -14,29 +14,13 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use std::hint::black_box;
 
 fn model(speed: f64) -> (CoupledModel, VehicleSpec) {
-    let v = config::load::<VehicleSpec>("vehicle", "crh-paper")
-        .unwrap()
-        .value;
-    let t = config::load::<TrackSpec>("track", "crts2-slab")
-        .unwrap()
-        .value;
-    let b = config::load::<BearingSpec>("bearing", "tbu-130x240x160")
-        .unwrap()
-        .value;
-    let m = CoupledModel::build(CoupledBuild {
-        vehicle: &v,
-        track: &t,
-        bearing: &b,
+    CoupledModel::paper_on_smooth_track(
         speed,
-        start_m: 0.0,
-        rail: Box::new(SmoothRail),
-        wheels: round_wheels(4),
-        tangential: Box::new(
-            axlelife::dynamics::creep::WheelRailContactModel::for_vehicle(&v).unwrap(),
-        ),
-        curve: axlelife::dynamics::coupled::Curve::STRAIGHT,
-    });
-    (m, v)
+        0.0,
+        |v| Box::new(WheelRailContactModel::for_vehicle(v).unwrap()),
+        Curve::STRAIGHT,
+    )
+    .unwrap()
 }
 
 fn bench(c: &mut Criterion) {

@@ -1,11 +1,8 @@
 //! The coupled vehicle–track–bearing model: statics.
 
-use axlelife::config::{self, track::TrackSpec, BearingSpec, VehicleSpec};
-use axlelife::dynamics::coupled::{
-    CoupledBuild, CoupledModel, Curve, NoTangentialContact, TangentialContact,
-};
+use axlelife::config::{self, VehicleSpec};
+use axlelife::dynamics::coupled::{CoupledModel, Curve, NoTangentialContact, TangentialContact};
 use axlelife::dynamics::creep::WheelRailContactModel;
-use axlelife::dynamics::excitation_input::{round_wheels, SmoothRail};
 use axlelife::dynamics::integrator::{static_equilibrium, Dynamics, Restrained};
 
 /// The paper's vehicle, slab track and bearing on a perfect track with round wheels.
@@ -14,31 +11,11 @@ fn build(
     tangential: Box<dyn TangentialContact>,
     curve: Curve,
 ) -> (CoupledModel, VehicleSpec) {
-    let v = config::load::<VehicleSpec>("vehicle", "crh-paper")
-        .unwrap()
-        .value;
-    let t = config::load::<TrackSpec>("track", "crts2-slab")
-        .unwrap()
-        .value;
-    let b = config::load::<BearingSpec>("bearing", "tbu-130x240x160")
-        .unwrap()
-        .value;
-    let m = CoupledModel::build(CoupledBuild {
-        vehicle: &v,
-        track: &t,
-        bearing: &b,
-        speed,
-        start_m: 0.0,
-        rail: Box::new(SmoothRail),
-        wheels: round_wheels(4),
-        tangential,
-        curve,
-    });
-    (m, v)
+    CoupledModel::paper_on_smooth_track(speed, 0.0, |_| tangential, curve).unwrap()
 }
 
-fn model(speed: f64) -> CoupledModel {
-    build(speed, Box::new(NoTangentialContact), Curve::STRAIGHT).0
+fn model(speed: f64) -> (CoupledModel, VehicleSpec) {
+    build(speed, Box::new(NoTangentialContact), Curve::STRAIGHT)
 }
 
 fn model_with_creep(speed: f64) -> (CoupledModel, VehicleSpec) {
@@ -46,26 +23,22 @@ fn model_with_creep(speed: f64) -> (CoupledModel, VehicleSpec) {
 }
 
 fn model_in_curve(speed: f64, curve: Curve) -> (CoupledModel, VehicleSpec) {
-    let v = config::load::<VehicleSpec>("vehicle", "crh-paper")
-        .unwrap()
-        .value;
-    build(
+    CoupledModel::paper_on_smooth_track(
         speed,
-        Box::new(WheelRailContactModel::for_vehicle(&v).unwrap()),
+        0.0,
+        |v| Box::new(WheelRailContactModel::for_vehicle(v).unwrap()),
         curve,
     )
+    .unwrap()
 }
 
 #[test]
 fn static_equilibrium_shares_the_weight_between_the_eight_bearings() {
-    let mut m = model(0.0);
+    let (mut m, v) = model(0.0);
     let n = m.dofs();
     // Without tangential contact nothing holds the vehicle laterally on the rails: hold the
     // wheelsets' lateral coordinates for this vertical analysis.
     let held = m.wheelset_lateral_dofs();
-    let v = config::load::<VehicleSpec>("vehicle", "crh-paper")
-        .unwrap()
-        .value;
     let x0 = m.initial_guess(&v);
     let p0 = m.layout.bearing_borne_mass() / 8.0 * 9.80665;
     let x = {
@@ -107,10 +80,7 @@ fn roller_loads_cycle_with_the_cage_while_position_loads_stay() {
     use axlelife::dynamics::integrator::{choose_time_step, Zhai, DEFAULT_STEP_SAFETY};
     use axlelife::dynamics::observers::Observable;
     let speed = 250.0 / 3.6;
-    let mut m = model(speed);
-    let v = config::load::<VehicleSpec>("vehicle", "crh-paper")
-        .unwrap()
-        .value;
+    let (mut m, v) = model(speed);
     let held = m.wheelset_lateral_dofs();
     let x0 = m.initial_guess(&v);
     let n = m.dofs();

@@ -3,34 +3,19 @@
 //! that names the quantity, where it happened and what to do.
 
 mod common;
-use axlelife::config::{self, track::TrackSpec, BearingSpec, VehicleSpec};
-use axlelife::dynamics::coupled::{CoupledBuild, CoupledModel, Curve, NoTangentialContact};
-use axlelife::dynamics::excitation_input::{round_wheels, SmoothRail};
+use axlelife::config::VehicleSpec;
+use axlelife::dynamics::coupled::{CoupledModel, Curve, NoTangentialContact};
 use axlelife::dynamics::integrator::{Dynamics, Zhai};
 use common::{axlelife_in, write_file};
 
 fn model() -> (CoupledModel, VehicleSpec) {
-    let v = config::load::<VehicleSpec>("vehicle", "crh-paper")
-        .unwrap()
-        .value;
-    let t = config::load::<TrackSpec>("track", "crts2-slab")
-        .unwrap()
-        .value;
-    let b = config::load::<BearingSpec>("bearing", "tbu-130x240x160")
-        .unwrap()
-        .value;
-    let m = CoupledModel::build(CoupledBuild {
-        vehicle: &v,
-        track: &t,
-        bearing: &b,
-        speed: 70.0,
-        start_m: 100.0,
-        rail: Box::new(SmoothRail),
-        wheels: round_wheels(4),
-        tangential: Box::new(NoTangentialContact),
-        curve: Curve::STRAIGHT,
-    });
-    (m, v)
+    CoupledModel::paper_on_smooth_track(
+        70.0,
+        100.0,
+        |_| Box::new(NoTangentialContact),
+        Curve::STRAIGHT,
+    )
+    .unwrap()
 }
 
 #[test]

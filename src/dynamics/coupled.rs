@@ -785,6 +785,34 @@ pub struct CoupledBuild<'a> {
 }
 
 impl CoupledModel {
+    /// The paper's built-in components (vehicle `crh-paper`, track `crts2-slab`, bearing
+    /// `tbu-130x240x160`) on a smooth rail with round wheels at `speed` m/s from `start_m`: the
+    /// model the coupled-core tests and benchmarks start from. `tangential` makes the
+    /// tangential contact model from the vehicle.
+    pub fn paper_on_smooth_track(
+        speed: f64,
+        start_m: f64,
+        tangential: impl FnOnce(&crate::config::VehicleSpec) -> Box<dyn TangentialContact>,
+        curve: Curve,
+    ) -> Result<(Self, crate::config::VehicleSpec), crate::Error> {
+        use crate::config::{load, BearingSpec, TrackSpec, VehicleSpec};
+        let vehicle = load::<VehicleSpec>("vehicle", "crh-paper")?.value;
+        let track = load::<TrackSpec>("track", "crts2-slab")?.value;
+        let bearing = load::<BearingSpec>("bearing", "tbu-130x240x160")?.value;
+        let m = CoupledModel::build(CoupledBuild {
+            vehicle: &vehicle,
+            track: &track,
+            bearing: &bearing,
+            speed,
+            start_m,
+            rail: Box::new(super::excitation_input::SmoothRail),
+            wheels: super::excitation_input::round_wheels(4),
+            tangential: tangential(&vehicle),
+            curve,
+        });
+        Ok((m, vehicle))
+    }
+
     /// The coupled model from component files: track windows long enough for a bogie with 8 m
     /// clear at both ends (plus 8 m of travel between window moves), rail modes to
     /// [`super::cases::TRACK_F_MAX_HZ`], the cage speed from the running speed, roller weight on.
