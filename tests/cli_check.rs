@@ -771,3 +771,73 @@ fn a_max_exceedance_rule_above_the_table_uses_the_top_count_as_a_bound() {
     assert_eq!(pass[0]["verdict"], "pass");
     assert_eq!(find(&checks, "bound-fail")[0]["verdict"], "fail");
 }
+
+#[test]
+fn route_scope_checks_the_wheel_rail_metrics() {
+    let f = Fixture::new();
+    let (code, checks) = f.checks(&file(&[
+        rule(
+            "unloading",
+            "wheel_unloading_ratio",
+            "route",
+            "max: 0.6",
+            "",
+        ),
+        rule("off-rail", "wheel_contact_loss_pct", "route", "max: 1", ""),
+        rule(
+            "off-rail-worst",
+            "max_wheel_contact_loss_pct",
+            "route",
+            "max: 5",
+            "severity: warning",
+        ),
+    ]));
+    assert_eq!(code, 1);
+    assert_eq!(checks.len(), 3);
+    let c = find(&checks, "unloading")[0];
+    assert_eq!(c["verdict"], "fail", "{c}");
+    assert!(close(c["value"].as_f64().unwrap(), 42.0 / 62.0), "{c}");
+    assert_eq!(c["target"], "fixture-route");
+    assert_eq!(c["scope"], "route");
+    assert_eq!(find(&checks, "off-rail")[0]["verdict"], "pass");
+    assert_eq!(find(&checks, "off-rail")[0]["value"], 0.0);
+    assert_eq!(find(&checks, "off-rail-worst")[0]["verdict"], "pass");
+    // A route metric needs `scope: route`, a bearing metric refuses it.
+    let r = f.check(
+        &f.rules(&file(&[rule(
+            "a",
+            "wheel_unloading_ratio",
+            "each_bearing",
+            "max: 0.6",
+            "",
+        )])),
+        &[],
+    );
+    r.bad_input(&["rules[0].scope", "use `scope: route`"]);
+    let r = f.check(
+        &f.rules(&file(&[rule("b", "l10_km", "route", "min: 1", "")])),
+        &[],
+    );
+    r.bad_input(&[
+        "rules[0].scope",
+        "`scope: route` takes: wheel_contact_loss_pct",
+    ]);
+    // A report from before model revision 2 has no wheel data: a clear error, exit 2.
+    let mut v = serde_json::to_value(report()).unwrap();
+    v["conditions"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("wheel_rail");
+    let old = Fixture::with_report(&v.to_string());
+    let r = old.check(
+        &old.rules(&file(&[rule(
+            "c",
+            "wheel_contact_loss_pct",
+            "route",
+            "max: 1",
+            "",
+        )])),
+        &[],
+    );
+    r.bad_input(&["rule `c`", "no wheel–rail data", "revision 2"]);
+}

@@ -80,3 +80,40 @@ fn committed_examples_give_the_verdicts_reports_readme_states() {
     .unwrap();
     assert!(md.contains("axlebox3_left"));
 }
+
+#[test]
+fn route_scope_rules_on_the_example_agree_with_the_plan() {
+    // The run report at the route's own interval (200 000 km) and the plan's row for it come from
+    // the same aggregation: the share of running with a wheel off the rail must agree.
+    let dir = tempfile::tempdir().unwrap();
+    let rules = common::write_file(
+        dir.path(),
+        "wheels.yaml",
+        "version: 1\nname: wheels\nrules:\n  - id: off-rail\n    description: d\n    \
+         metric: wheel_contact_loss_pct\n    scope: route\n    max: 100\n    source: test\n",
+    );
+    let r = common::axlelife(&[
+        "check",
+        "--rules",
+        rules.to_str().unwrap(),
+        "reports/reference-hsr/report.json",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let checks: Value = serde_json::from_str(&r.stdout).unwrap();
+    let value = checks["checks"][0]["value"].as_f64().unwrap();
+    let plan = read("reports/reference-hsr-plan/plan.json");
+    let row = plan["intervals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|i| i["interval_km"] == 200000.0)
+        .unwrap();
+    let planned = row["mean_wheel_contact_loss_pct"].as_f64().unwrap();
+    assert!(
+        (value - planned).abs() <= 1e-9 * planned,
+        "{value} vs {planned}"
+    );
+    assert!(value > 0.0);
+}

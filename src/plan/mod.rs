@@ -211,19 +211,6 @@ fn rule_results(rules: &RuleSet, outcome: &Outcome) -> Vec<RuleResult> {
 }
 
 /// The interval result of one report and its rule outcome.
-/// `f(wheel–rail info, weight km)` of every condition of a report, or `None` when a condition
-/// has no wheel data.
-fn wheel_rail(
-    report: &Report,
-    f: impl Fn(&crate::report::WheelRailInfo, f64) -> f64,
-) -> Option<Vec<f64>> {
-    report
-        .conditions
-        .iter()
-        .map(|c| c.wheel_rail.as_ref().map(|w| f(w, c.weight_km)))
-        .collect()
-}
-
 pub fn interval_result(
     report: &Report,
     rules: &RuleSet,
@@ -273,10 +260,8 @@ pub fn interval_result(
             .iter()
             .map(|b| b.damage_per_reprofiling_cycle)
             .fold(0.0, f64::max),
-        max_wheel_contact_loss_pct: wheel_rail(report, |w, _| w.max_contact_loss_pct)
-            .map(|v| v.into_iter().fold(0.0, f64::max)),
-        mean_wheel_contact_loss_pct: wheel_rail(report, |w, km| w.max_contact_loss_pct * km)
-            .map(|v| v.iter().sum::<f64>() / report.route.design_life_km),
+        max_wheel_contact_loss_pct: report.max_wheel_contact_loss_pct(),
+        mean_wheel_contact_loss_pct: report.wheel_contact_loss_pct(),
         polygon_states: nodes
             .iter()
             .map(|n| PolygonState {

@@ -134,7 +134,16 @@ pub fn sample_report() -> Report {
             curve_radius_m: None,
             dipped_joint_spacing_m: None,
             max_damage_per_km: 1e-9,
-            wheel_rail: None,
+            // ΔQ/Q = (62 − 20)/62; no contact loss.
+            wheel_rail: Some(WheelRailInfo {
+                min_normal_force_n: 20_000.0,
+                max_normal_force_n: 150_000.0,
+                mean_normal_force_n: 62_000.0,
+                max_unloading_ratio: 42.0 / 62.0,
+                max_dynamic_factor: 150.0 / 62.0,
+                max_contact_loss_pct: 0.0,
+                worst_wheel: "wheel1_left".into(),
+            }),
             seed: 1,
             speed_kmh: 300.0,
             weight_km: 2_400_000.0,

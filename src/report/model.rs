@@ -238,6 +238,51 @@ pub struct Timing {
 }
 
 impl Report {
+    /// Every condition's wheel–rail data with its distance weight, or `None` when a condition
+    /// has none (a report from before model revision 2).
+    fn wheel_rail_weighted(&self) -> Option<Vec<(&WheelRailInfo, f64)>> {
+        if self.conditions.is_empty() {
+            return None;
+        }
+        self.conditions
+            .iter()
+            .map(|c| c.wheel_rail.as_ref().map(|w| (w, c.weight_km)))
+            .collect()
+    }
+
+    /// Share of running with a wheel off the rail, %: each condition's `max_contact_loss_pct`
+    /// averaged with the conditions' distance weights.
+    pub fn wheel_contact_loss_pct(&self) -> Option<f64> {
+        let v = self.wheel_rail_weighted()?;
+        let total: f64 = v.iter().map(|(_, km)| km).sum();
+        (total > 0.0).then(|| {
+            v.iter()
+                .map(|(w, km)| w.max_contact_loss_pct * km)
+                .sum::<f64>()
+                / total
+        })
+    }
+
+    /// Largest `max_contact_loss_pct` of the conditions, %.
+    pub fn max_wheel_contact_loss_pct(&self) -> Option<f64> {
+        let v = self.wheel_rail_weighted()?;
+        Some(
+            v.iter()
+                .map(|(w, _)| w.max_contact_loss_pct)
+                .fold(0.0, f64::max),
+        )
+    }
+
+    /// Largest wheel unloading ratio ΔQ/Q of the conditions.
+    pub fn max_wheel_unloading_ratio(&self) -> Option<f64> {
+        let v = self.wheel_rail_weighted()?;
+        Some(
+            v.iter()
+                .map(|(w, _)| w.max_unloading_ratio)
+                .fold(0.0, f64::max),
+        )
+    }
+
     /// One sentence on wheel–rail contact over the conditions (for the readable reports), or
     /// `None` when the report has no wheel data (made before model revision 2).
     pub fn wheel_rail_summary(&self) -> Option<String> {

@@ -189,6 +189,10 @@ fn evaluate_rule(rule: &Rule, report: &Report) -> Result<Vec<Check>, String> {
                 row_value(&rule.metric, rule.comparator, b, r)?,
             )]
         }
+        Scope::Route => vec![(
+            report.route.name.clone(),
+            route_value(&rule.metric, report)?,
+        )],
     };
     if values.is_empty() {
         return Err("the report's bearings have no rows".into());
@@ -284,6 +288,35 @@ fn bearing_value(
             sum
         }
         Metric::DamagePerReprofilingCycle => b.damage_per_reprofiling_cycle,
+        // Rule validation gives the route metrics only `scope: route`.
+        Metric::WheelContactLossPct
+        | Metric::MaxWheelContactLossPct
+        | Metric::WheelUnloadingRatio => {
+            return Err(format!(
+                "metric `{}` belongs to the route: use `scope: route`",
+                m.name().as_str()
+            ))
+        }
+    })
+}
+
+/// A route-level (wheel–rail) metric of the report.
+fn route_value(m: &Metric, report: &Report) -> Result<f64, String> {
+    let v = match *m {
+        Metric::WheelContactLossPct => report.wheel_contact_loss_pct(),
+        Metric::MaxWheelContactLossPct => report.max_wheel_contact_loss_pct(),
+        Metric::WheelUnloadingRatio => report.max_wheel_unloading_ratio(),
+        _ => {
+            return Err(format!(
+                "metric `{}` is per bearing, not a route metric",
+                m.name().as_str()
+            ))
+        }
+    };
+    v.ok_or_else(|| {
+        "the report has no wheel–rail data for every condition (it was made before simulation-model \
+         revision 2): run the route again with this axlelife"
+            .to_string()
     })
 }
 

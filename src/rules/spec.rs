@@ -137,10 +137,18 @@ pub enum MetricName {
     ExceedanceCycles,
     /// Damage (fraction of L10) per reprofiling interval. Bearing.
     DamagePerReprofilingCycle,
+    /// Share of running with a wheel off the rail, %: each condition's largest contact-loss
+    /// share of its window, averaged with the conditions' distance weights. Route (`scope: route`).
+    WheelContactLossPct,
+    /// Largest share of a condition's window in which a wheel is off the rail, %. Route.
+    MaxWheelContactLossPct,
+    /// Largest wheel unloading ratio ΔQ/Q = (mean − min)/mean of any wheel in any condition.
+    /// Route.
+    WheelUnloadingRatio,
 }
 
 impl MetricName {
-    pub const ALL: [MetricName; 10] = [
+    pub const ALL: [MetricName; 13] = [
         MetricName::L10Km,
         MetricName::L10Years,
         MetricName::L10Iso281Km,
@@ -151,6 +159,9 @@ impl MetricName {
         MetricName::StaticSafetyS0,
         MetricName::ExceedanceCycles,
         MetricName::DamagePerReprofilingCycle,
+        MetricName::WheelContactLossPct,
+        MetricName::MaxWheelContactLossPct,
+        MetricName::WheelUnloadingRatio,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -165,7 +176,20 @@ impl MetricName {
             MetricName::StaticSafetyS0 => "static_safety_s0",
             MetricName::ExceedanceCycles => "exceedance_cycles",
             MetricName::DamagePerReprofilingCycle => "damage_per_reprofiling_cycle",
+            MetricName::WheelContactLossPct => "wheel_contact_loss_pct",
+            MetricName::MaxWheelContactLossPct => "max_wheel_contact_loss_pct",
+            MetricName::WheelUnloadingRatio => "wheel_unloading_ratio",
         }
+    }
+
+    /// Whether this is a route-level (wheel–rail) metric, evaluated only with `scope: route`.
+    pub fn is_route_metric(self) -> bool {
+        matches!(
+            self,
+            MetricName::WheelContactLossPct
+                | MetricName::MaxWheelContactLossPct
+                | MetricName::WheelUnloadingRatio
+        )
     }
 
     /// Whether the report has a per-row value of this metric.
@@ -187,9 +211,21 @@ impl MetricName {
             MetricName::PEqKn | MetricName::PeakOuterContactLoadKn => "kN",
             MetricName::PeakContactStressMpa => "MPa",
             MetricName::ExceedanceCycles => "cycles",
-            MetricName::StaticSafetyS0 | MetricName::DamagePerReprofilingCycle => "",
+            MetricName::WheelContactLossPct | MetricName::MaxWheelContactLossPct => "%",
+            MetricName::StaticSafetyS0
+            | MetricName::DamagePerReprofilingCycle
+            | MetricName::WheelUnloadingRatio => "",
         }
     }
+}
+
+fn route_metric_names() -> String {
+    MetricName::ALL
+        .iter()
+        .filter(|m| m.is_route_metric())
+        .map(|m| m.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn row_metric_names() -> String {
@@ -217,11 +253,14 @@ pub enum Scope {
     Bearing(String),
     /// One row of one bearing, e.g. `axlebox3_left.row1`.
     Row { bearing: String, row: u32 },
+    /// The route as a whole (the wheel–rail metrics).
+    Route,
 }
 
 /// The scope forms, for messages.
 pub const SCOPE_FORMS: &str = "each_bearing, worst_bearing, each_row, worst_row, \
-    axlebox<N>_<left|right> (one bearing, N = axle 1..4), axlebox<N>_<left|right>.row<1|2> (one row)";
+    axlebox<N>_<left|right> (one bearing, N = axle 1..4), axlebox<N>_<left|right>.row<1|2> (one row), \
+    route (the wheel–rail metrics)";
 
 impl Scope {
     /// Parse the scope syntax; `None` if it is not one of [`SCOPE_FORMS`].
@@ -231,6 +270,7 @@ impl Scope {
             "worst_bearing" => return Some(Scope::WorstBearing),
             "each_row" => return Some(Scope::EachRow),
             "worst_row" => return Some(Scope::WorstRow),
+            "route" => return Some(Scope::Route),
             _ => {}
         }
         let (bearing, row) = match s.split_once('.') {
@@ -268,6 +308,7 @@ impl fmt::Display for Scope {
             Scope::WorstRow => f.write_str("worst_row"),
             Scope::Bearing(b) => f.write_str(b),
             Scope::Row { bearing, row } => write!(f, "{bearing}.row{row}"),
+            Scope::Route => f.write_str("route"),
         }
     }
 }
@@ -376,6 +417,24 @@ impl RuleSpec {
                 }
                 // An unknown default scope is reported once, at `defaults.scope`.
                 None => {}
+                Some(Scope::Route) if !self.metric.is_route_metric() => v.fail(
+                    "scope",
+                    s,
+                    format!(
+                        "metric `{}` is per bearing; `scope: route` takes: {}",
+                        self.metric.as_str(),
+                        route_metric_names()
+                    ),
+                ),
+                Some(sc) if sc != Scope::Route && self.metric.is_route_metric() => v.fail(
+                    "scope",
+                    s,
+                    format!(
+                        "metric `{}` belongs to the route (the wheels), not to a bearing: \
+                         use `scope: route`",
+                        self.metric.as_str()
+                    ),
+                ),
                 Some(sc) if sc.is_row() && !self.metric.has_row_value() => v.fail(
                     "scope",
                     s,
@@ -461,6 +520,9 @@ pub enum Metric {
         per: Per,
     },
     DamagePerReprofilingCycle,
+    WheelContactLossPct,
+    MaxWheelContactLossPct,
+    WheelUnloadingRatio,
 }
 
 impl Metric {
@@ -476,6 +538,9 @@ impl Metric {
             Metric::StaticSafetyS0 => MetricName::StaticSafetyS0,
             Metric::ExceedanceCycles { .. } => MetricName::ExceedanceCycles,
             Metric::DamagePerReprofilingCycle => MetricName::DamagePerReprofilingCycle,
+            Metric::WheelContactLossPct => MetricName::WheelContactLossPct,
+            Metric::MaxWheelContactLossPct => MetricName::MaxWheelContactLossPct,
+            Metric::WheelUnloadingRatio => MetricName::WheelUnloadingRatio,
         }
     }
 }
@@ -566,6 +631,9 @@ fn resolve(file: &RuleFile, origin: PathBuf, text: &str) -> RuleSet {
                     per: r.per.or(d.per).expect("validated"),
                 },
                 MetricName::DamagePerReprofilingCycle => Metric::DamagePerReprofilingCycle,
+                MetricName::WheelContactLossPct => Metric::WheelContactLossPct,
+                MetricName::MaxWheelContactLossPct => Metric::MaxWheelContactLossPct,
+                MetricName::WheelUnloadingRatio => Metric::WheelUnloadingRatio,
             };
             let scope = r.scope.as_ref().or(d.scope.as_ref()).expect("validated");
             let (comparator, limit) = match (r.min, r.max) {
