@@ -387,32 +387,32 @@ pub fn render(r: &Report) -> String {
                 false
             )
         );
-        let seg: Vec<(String, f64)> = w
-            .damage_by_segment
-            .iter()
-            .map(|d| (d.name.clone(), 100.0 * d.share))
-            .collect();
-        let _ = write!(
-            body,
-            "<h2>Damage by segment ({})</h2><figure id=\"plot-segments\">{}</figure>",
-            esc(&w.id),
-            bar_plot("Share of the route damage by segment", "share, %", &seg)
-        );
-        let poly: Vec<(String, f64)> = w
-            .damage_by_polygon_state
-            .iter()
-            .map(|d| (d.name.clone(), 100.0 * d.share))
-            .collect();
-        let _ = write!(
-            body,
-            "<h2>Damage by polygon state ({})</h2><figure id=\"plot-polygon\">{}</figure>",
-            esc(&w.id),
-            bar_plot(
+        // Damage shares of the worst bearing as bar plots: (heading, figure id, title, shares).
+        for (heading, id, title, shares) in [
+            (
+                "Damage by segment",
+                "plot-segments",
+                "Share of the route damage by segment",
+                &w.damage_by_segment,
+            ),
+            (
+                "Damage by polygon state",
+                "plot-polygon",
                 "Share of the route damage by polygon state (km since reprofiling)",
-                "share, %",
-                &poly
-            )
-        );
+                &w.damage_by_polygon_state,
+            ),
+        ] {
+            let bars: Vec<(String, f64)> = shares
+                .iter()
+                .map(|d| (d.name.clone(), 100.0 * d.share))
+                .collect();
+            let _ = write!(
+                body,
+                "<h2>{heading} ({})</h2><figure id=\"{id}\">{}</figure>",
+                esc(&w.id),
+                bar_plot(title, "share, %", &bars)
+            );
+        }
     }
     // Table.
     body.push_str("<h2>Life per bearing</h2><table><tr><th>bearing</th><th>L10 km</th><th>L10 years</th><th>L_nm km</th><th>rainflow L10 km</th><th>ISO 281 L10 km</th><th>P_eq kN</th><th>peak outer load kN</th><th>peak stress MPa</th><th>S0</th></tr>");
