@@ -71,3 +71,17 @@ rules:
     source: >-
       guideline (not from a standard): as multiple-unit-guideline (about 4 × the 7.26 kN static
       peak roller load of Liao et al.).
+
+  - id: wheels-on-the-rail
+    description: >-
+      A wheel is off the rail for at most 1 % of the running (distance-weighted over the
+      conditions): beyond it the bearing loads are landing impacts, outside what the model was
+      checked against.
+    metric: wheel_contact_loss_pct
+    scope: route
+    max: 1
+    severity: warning
+    source: >-
+      guideline (not from a standard): a warning only, until limits from the vehicle-dynamics
+      acceptance standards (wheel unloading of GB/T 5599-2019 / EN 14363) are adopted by the
+      operator; see the README, "Validity of the polygon results".
