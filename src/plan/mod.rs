@@ -304,13 +304,20 @@ pub fn recommend(intervals: &[IntervalResult]) -> (Option<f64>, String, Vec<Stri
         );
     };
     let rec = &intervals[i];
+    // Warning-severity rules that fail at the recommended interval: shown in the sentence, so the
+    // headline never hides them (they do not limit the recommendation).
+    let warnings = if rec.warning_rules.is_empty() {
+        String::new()
+    } else {
+        format!(" (with warnings: {})", rec.warning_rules.join(", "))
+    };
     match intervals.get(i + 1) {
         None => (
             Some(rec.interval_km),
             format!(
-                "{} km, the longest interval of the sweep: every error-severity rule passes at \
-                 every interval, so the sweep's upper end limits the recommendation, not the \
-                 rules (extend --intervals-km to look further)",
+                "{} km, the longest interval of the sweep{warnings}: every error-severity rule \
+                 passes at every interval, so the sweep's upper end limits the recommendation, not \
+                 the rules (extend --intervals-km to look further)",
                 rec.interval_km
             ),
             Vec::new(),
@@ -320,7 +327,7 @@ pub fn recommend(intervals: &[IntervalResult]) -> (Option<f64>, String, Vec<Stri
             (
                 Some(rec.interval_km),
                 format!(
-                    "{} km: every error-severity rule passes; at {} km {} fails{}",
+                    "{} km: every error-severity rule passes{warnings}; at {} km {} fails{}",
                     rec.interval_km,
                     next.interval_km,
                     next.failed_rules.join(", "),
@@ -345,4 +352,63 @@ pub fn error_rule_ids(rules: &RuleSet) -> Vec<String> {
         .filter(|r| r.severity == Severity::Error)
         .map(|r| r.id.clone())
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(km: f64, failed: &[&str], warnings: &[&str]) -> IntervalResult {
+        IntervalResult {
+            interval_km: km,
+            passes: failed.is_empty(),
+            worst_bearing: "axlebox1_left".into(),
+            worst_l10_km: 1e8,
+            worst_l10_years: 200.0,
+            worst_l10_iso281_km: 1e7,
+            replacement_km: 5e7,
+            replacement_years: 100.0,
+            replacement_bearing: "axlebox1_left".into(),
+            worst_damage_per_reprofiling_cycle: 1e-3,
+            max_wheel_contact_loss_pct: None,
+            mean_wheel_contact_loss_pct: None,
+            polygon_states: Vec::new(),
+            conditions: 1,
+            bearings: Vec::new(),
+            rules: Vec::new(),
+            failed_rules: failed.iter().map(|s| s.to_string()).collect(),
+            warning_rules: warnings.iter().map(|s| s.to_string()).collect(),
+        }
+    }
+
+    #[test]
+    fn recommendation_names_the_limiting_rule_and_the_warnings_at_the_interval() {
+        let rows = [
+            row(100_000.0, &[], &[]),
+            row(150_000.0, &[], &["wheels-on-the-rail"]),
+            row(200_000.0, &["stress"], &["wheels-on-the-rail"]),
+        ];
+        let (km, why, limiting) = recommend(&rows);
+        assert_eq!(km, Some(150_000.0));
+        assert_eq!(limiting, vec!["stress".to_string()]);
+        assert_eq!(
+            why,
+            "150000 km: every error-severity rule passes (with warnings: wheels-on-the-rail); at \
+             200000 km stress fails"
+        );
+        // Without warnings the sentence has no parenthesis.
+        let (_, why, _) = recommend(&rows[..1]);
+        assert!(
+            why.starts_with("100000 km, the longest interval of the sweep:"),
+            "{why}"
+        );
+        // Nothing passes.
+        let (km, why, limiting) = recommend(&rows[2..]);
+        assert_eq!(km, None);
+        assert!(
+            why.contains("even the shortest (200000 km) fails stress"),
+            "{why}"
+        );
+        assert_eq!(limiting, vec!["stress".to_string()]);
+    }
 }
