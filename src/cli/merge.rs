@@ -179,11 +179,7 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
         )?;
         let dir = out.join(&r.name);
         crate::report::write_all(&report, &dir)?;
-        let worst = report
-            .bearings
-            .iter()
-            .find(|b| b.id == report.worst_bearing)
-            .ok_or_else(|| Error::Other("no bearing in the report".into()))?;
+        let worst = report.worst()?;
         println!(
             "{}: {} conditions merged; worst bearing {}: L10 = {:.3e} km ({:.1} years); wrote {}/report.json",
             r.name,

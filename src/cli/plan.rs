@@ -6,7 +6,6 @@
 
 use super::run::{threads_or_cores, Bar};
 use crate::plan::{self, Plan, PLAN_KIND, PLAN_SCHEMA_VERSION};
-use crate::route::cache::Cache;
 use crate::route::condition::ConditionResult;
 use crate::route::execute::execute;
 use crate::route::execute::ExecutionStats;
@@ -30,15 +29,9 @@ pub struct PlanArgs {
     /// Output directory (default `reports/<route-name>-plan`).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Cache directory of simulated conditions (shared with `run`; a populated store works too).
-    #[arg(long, default_value = ".axlelife-cache")]
-    pub cache_dir: PathBuf,
-    /// Simulate every condition again (the cache is neither read nor written).
-    #[arg(long)]
-    pub no_cache: bool,
-    /// Worker threads (default: available cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    // Cache (shared with `run`; a populated store works too) and threads.
+    #[command(flatten)]
+    pub exec: super::run::ExecArgs,
     /// Also write each interval's full route report into `<out>/intervals/<km>/`.
     #[arg(long)]
     pub interval_reports: bool,
@@ -57,7 +50,7 @@ const QUADRATURE: &str = "cycle-averaged damage rate (1/I)∫₀ᴵ d(m) dm by t
 
 pub fn run(a: PlanArgs) -> crate::Result<u8> {
     let start = Instant::now();
-    let threads = threads_or_cores(a.threads)?;
+    let threads = threads_or_cores(a.exec.threads)?;
     let rules = crate::rules::load(&a.rules)?;
     let intervals = sweep::parse_intervals(&a.intervals_km, "--intervals-km")?;
     let inputs = route::load(&a.route)?;
@@ -87,11 +80,7 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{name}-plan")));
-    let cache = if a.no_cache {
-        None
-    } else {
-        Some(Cache::open(&a.cache_dir)?)
-    };
+    let cache = a.exec.cache()?;
     let bar = Bar::on_stderr();
     // The longest interval uses every polygon state of the sweep: it names a failing condition.
     let last = sw.points.last().expect("at least one interval");

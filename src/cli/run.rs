@@ -18,16 +18,8 @@ pub struct RunArgs {
     /// Output directory (default `reports/<route-name>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Cache directory of simulated conditions (one file per condition id); `--store` is the
-    /// same (a store populated by `run-conditions` is reused).
-    #[arg(long, visible_alias = "store", default_value = ".axlelife-cache")]
-    pub cache_dir: PathBuf,
-    /// Simulate every condition again (the cache is neither read nor written).
-    #[arg(long)]
-    pub no_cache: bool,
-    /// Worker threads (default: available cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub exec: ExecArgs,
     /// Print the conditions and stop (no simulation).
     #[arg(long)]
     pub dry_run: bool,
@@ -41,6 +33,32 @@ pub struct RunArgs {
     /// With --rules: format of the rule table on stdout.
     #[arg(long, value_enum, default_value = "text", requires = "rules")]
     pub format: crate::rules::Format,
+}
+
+/// How the commands that simulate run: cache, threads (`run` and `plan`).
+#[derive(Debug, Args)]
+pub struct ExecArgs {
+    /// Cache directory of simulated conditions (one file per condition id); `--store` is the
+    /// same (a store populated by `run-conditions` is reused).
+    #[arg(long, visible_alias = "store", default_value = ".axlelife-cache")]
+    pub cache_dir: PathBuf,
+    /// Simulate every condition again (the cache is neither read nor written).
+    #[arg(long)]
+    pub no_cache: bool,
+    /// Worker threads (default: available cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+impl ExecArgs {
+    /// The cache directory, opened (and created), or none with `--no-cache`.
+    pub(crate) fn cache(&self) -> crate::Result<Option<Cache>> {
+        Ok(if self.no_cache {
+            None
+        } else {
+            Some(Cache::open(&self.cache_dir)?)
+        })
+    }
 }
 
 /// Progress line on stderr (only when stderr is a terminal): % of simulated time and ETA.
@@ -110,7 +128,7 @@ pub(crate) fn threads_or_cores(threads: Option<usize>) -> crate::Result<usize> {
 
 pub fn run(a: RunArgs) -> crate::Result<u8> {
     let start = Instant::now();
-    let threads = threads_or_cores(a.threads)?;
+    let threads = threads_or_cores(a.exec.threads)?;
     // Rules first: a bad rule file stops before anything is simulated.
     let rules = match &a.rules {
         Some(r) => Some(crate::rules::load(r)?),
@@ -136,11 +154,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         println!("{} conditions", exp.conditions.len());
         return Ok(super::EXIT_OK);
     }
-    let cache = if a.no_cache {
-        None
-    } else {
-        Some(Cache::open(&a.cache_dir)?)
-    };
+    let cache = a.exec.cache()?;
     let bar = Bar::on_stderr();
     let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)
         .map_err(|e| with_segments(e, &inputs, &exp))?;
@@ -154,11 +168,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         start.elapsed().as_secs_f64(),
     )?;
     crate::report::write_all(&report, &out)?;
-    let worst = report
-        .bearings
-        .iter()
-        .find(|b| b.id == report.worst_bearing)
-        .ok_or_else(|| Error::Other("no bearing in the report".into()))?;
+    let worst = report.worst()?;
     println!(
         "{name}: {} conditions ({} simulated, {} from the cache) in {:.1} s; worst bearing {}: L10 = {:.3e} km ({:.1} years)",
         exp.conditions.len(),

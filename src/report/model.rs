@@ -238,6 +238,14 @@ pub struct Timing {
 }
 
 impl Report {
+    /// The bearing named by `worst_bearing`.
+    pub fn worst(&self) -> crate::Result<&BearingReport> {
+        self.bearings
+            .iter()
+            .find(|b| b.id == self.worst_bearing)
+            .ok_or_else(|| crate::Error::Other("no bearing in the report".into()))
+    }
+
     /// Every condition's wheel–rail data with its distance weight, or `None` when a condition
     /// has none (a report from before model revision 2).
     fn wheel_rail_weighted(&self) -> Option<Vec<(&WheelRailInfo, f64)>> {
