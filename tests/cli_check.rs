@@ -803,21 +803,12 @@ fn route_scope_checks_the_wheel_rail_metrics() {
     assert_eq!(find(&checks, "off-rail")[0]["value"], 0.0);
     assert_eq!(find(&checks, "off-rail-worst")[0]["verdict"], "pass");
     // A route metric needs `scope: route`, a bearing metric refuses it.
-    let r = f.check(
-        &f.rules(&file(&[rule(
-            "a",
-            "wheel_unloading_ratio",
-            "each_bearing",
-            "max: 0.6",
-            "",
-        )])),
-        &[],
-    );
+    let one = |f: &Fixture, id: &str, metric: &str, scope: &str, limit: &str| {
+        f.check(&f.rules(&file(&[rule(id, metric, scope, limit, "")])), &[])
+    };
+    let r = one(&f, "a", "wheel_unloading_ratio", "each_bearing", "max: 0.6");
     r.bad_input(&["rules[0].scope", "use `scope: route`"]);
-    let r = f.check(
-        &f.rules(&file(&[rule("b", "l10_km", "route", "min: 1", "")])),
-        &[],
-    );
+    let r = one(&f, "b", "l10_km", "route", "min: 1");
     r.bad_input(&[
         "rules[0].scope",
         "`scope: route` takes: wheel_contact_loss_pct",
@@ -829,15 +820,6 @@ fn route_scope_checks_the_wheel_rail_metrics() {
         .unwrap()
         .remove("wheel_rail");
     let old = Fixture::with_report(&v.to_string());
-    let r = old.check(
-        &old.rules(&file(&[rule(
-            "c",
-            "wheel_contact_loss_pct",
-            "route",
-            "max: 1",
-            "",
-        )])),
-        &[],
-    );
+    let r = one(&old, "c", "wheel_contact_loss_pct", "route", "max: 1");
     r.bad_input(&["rule `c`", "no wheel–rail data", "revision 2"]);
 }
