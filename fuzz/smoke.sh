@@ -18,6 +18,13 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 seconds="${FUZZ_SECONDS:-10}"
+# libfuzzer-sys compiles libFuzzer (C++): without a compiler the build cannot work. Say so loudly
+# and skip rather than fail the whole CI run on a machine without one.
+if ! command -v "${CXX:-c++}" >/dev/null 2>&1 && ! command -v g++ >/dev/null 2>&1 \
+    && ! command -v clang++ >/dev/null 2>&1; then
+  echo "fuzz smoke: SKIPPED: no C++ compiler (c++, g++ or clang++; or set CXX) for libFuzzer" >&2
+  exit 0
+fi
 host="$(rustc -vV | sed -n 's/^host: //p')"
 target_dir="$(pwd)/../target/fuzz-stable"
 
