@@ -183,6 +183,11 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         "wrote {}/report.json, report.md, report.html and tables",
         out.display()
     );
+    if report.numerical_health.as_ref().is_some_and(|h| !h.healthy) {
+        if let Some(text) = report.numerical_health_summary() {
+            eprintln!("warning: {text}");
+        }
+    }
     match &rules {
         Some(set) => super::check::check_and_print(set, &report, a.format, a.junit.as_deref()),
         None => Ok(super::EXIT_OK),

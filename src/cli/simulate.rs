@@ -63,6 +63,9 @@ struct Summary {
     track_window_m: f64,
     track_window_moves: u64,
     time_step_s: f64,
+    #[serde(flatten)]
+    time_step: crate::dynamics::simulate::TimeStepReport,
+    numerical_health: crate::dynamics::health::NumericalHealth,
     steps: u64,
     simulated_s: f64,
     /// Timing fields (vary between runs): wall_time_s, realtime_factor.
@@ -236,6 +239,8 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
         track_window_m: result.track_window_m,
         track_window_moves: result.window_moves,
         time_step_s: result.run.time_step_s,
+        time_step: crate::dynamics::simulate::TimeStepReport::new(&result.run),
+        numerical_health: result.run.health.clone(),
         steps: result.run.steps,
         simulated_s: result.run.simulated_s,
         wall_time_s: result.run.wall_time_s,
@@ -251,6 +256,9 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
         result.run.time_step_s,
         summary.realtime_factor
     );
+    if let Some(w) = crate::dynamics::simulate::health_warning(&summary.numerical_health) {
+        eprintln!("{w}");
+    }
     println!(
         "wrote {}/summary.json and histories.parquet",
         a.out.display()

@@ -65,6 +65,9 @@ struct Summary {
     track_window_m: f64,
     track_window_moves: u64,
     time_step_s: f64,
+    #[serde(flatten)]
+    time_step: crate::dynamics::simulate::TimeStepReport,
+    numerical_health: crate::dynamics::health::NumericalHealth,
     steps: u64,
     simulated_s: f64,
     /// Timing fields (vary between runs): wall_time_s, realtime_factor, static_solve_wall_s.
@@ -249,6 +252,8 @@ pub fn run(
         track_window_m: r.info.track_window_m,
         track_window_moves: r.info.window_moves,
         time_step_s: r.info.run.time_step_s,
+        time_step: crate::dynamics::simulate::TimeStepReport::new(&r.info.run),
+        numerical_health: r.info.run.health.clone(),
         steps: r.info.run.steps,
         simulated_s: r.info.run.simulated_s,
         wall_time_s: r.info.run.wall_time_s,
@@ -265,6 +270,9 @@ pub fn run(
         r.info.run.time_step_s,
         summary.realtime_factor
     );
+    if let Some(w) = crate::dynamics::simulate::health_warning(&summary.numerical_health) {
+        eprintln!("{w}");
+    }
     println!(
         "wrote {}/summary.json and histories.parquet",
         a.out.display()

@@ -4,7 +4,7 @@
 use super::coupled::{CoupledBuild, CoupledModel, Curve};
 use super::creep::WheelRailContactModel;
 use super::excitation_input::{RailProfile, WheelProfile};
-use super::integrator::{choose_time_step, static_equilibrium, DEFAULT_STEP_SAFETY};
+use super::integrator::{static_equilibrium, step_limits, DEFAULT_STEP_SAFETY};
 use super::observers::{ChannelStats, Observable, Observer, Recorder, Statistics};
 use super::simulate::{run, RunStats};
 use super::track::{TrackOptions, VerticalTrack};
@@ -67,17 +67,19 @@ pub fn run_wheelset(r: WheelsetRun, progress: impl FnMut(f64)) -> Result<CaseRes
     let mut sys = WheelsetOnTrack::new(vt, p, r.rail, r.wheel).with_moving_window(policy);
     let x0 = sys.initial_guess();
     let x = static_equilibrium(&mut sys, x0, 1e-6 * static_load)?;
-    let dt = match r.time_step_s {
-        Some(dt) => dt,
-        None => choose_time_step(&mut sys, &x, DEFAULT_STEP_SAFETY),
-    };
+    let mut limits = step_limits(&mut sys, &x, DEFAULT_STEP_SAFETY);
+    let dt = r.time_step_s.unwrap_or(limits.dt);
+    if r.time_step_s.is_some() {
+        // The limits are still reported, so that a user sees how the given step compares.
+        limits.limited_by = "given".to_string();
+    }
     let decimate = ((1.0 / (r.output_rate_hz * dt)).round() as u64).max(1);
     let rate = 1.0 / (decimate as f64 * dt);
     let names = sys.channel_names();
     let mut stats = Statistics::new(names.len(), r.settle_s);
     let mut rec = Recorder::new(r.record.clone());
     let n = x.len();
-    let (run_stats, _) = {
+    let (mut run_stats, _) = {
         let mut obs: [&mut dyn Observer; 2] = [&mut stats, &mut rec];
         run(
             &mut sys,
@@ -86,10 +88,12 @@ pub fn run_wheelset(r: WheelsetRun, progress: impl FnMut(f64)) -> Result<CaseRes
             dt,
             r.duration_s,
             decimate,
+            r.settle_s,
             &mut obs,
             progress,
         )?
     };
+    run_stats.step_limits = Some(limits);
     Ok(CaseResult {
         run: run_stats,
         recorded: r.record.iter().map(|&i| names[i].clone()).collect(),
@@ -209,10 +213,12 @@ pub fn run_vehicle(
     let t0 = std::time::Instant::now();
     let x = static_equilibrium(&mut m, x0, 1e-6 * static_load)?;
     let static_solve_wall_s = t0.elapsed().as_secs_f64();
-    let dt = match r.time_step_s {
-        Some(dt) => dt,
-        None => choose_time_step(&mut m, &x, DEFAULT_STEP_SAFETY),
-    };
+    let mut limits = step_limits(&mut m, &x, DEFAULT_STEP_SAFETY);
+    let dt = r.time_step_s.unwrap_or(limits.dt);
+    if r.time_step_s.is_some() {
+        // The limits are still reported, so that a user sees how the given step compares.
+        limits.limited_by = "given".to_string();
+    }
     let decimate = ((1.0 / (r.output_rate_hz * dt)).round() as u64).max(1);
     let rate = 1.0 / (decimate as f64 * dt);
     let names = m.channel_names();
@@ -221,7 +227,7 @@ pub fn run_vehicle(
         from: r.settle_s,
         inner: observers,
     };
-    let (run_stats, _) = {
+    let (mut run_stats, _) = {
         let mut obs: [&mut dyn Observer; 1] = [&mut gate];
         run(
             &mut m,
@@ -230,10 +236,12 @@ pub fn run_vehicle(
             dt,
             r.duration_s,
             decimate,
+            r.settle_s,
             &mut obs,
             progress,
         )?
     };
+    run_stats.step_limits = Some(limits);
     let fi = BearingGeometry::inner_ring_frequency(r.speed_m_s, m.layout.geo.wheel_radius);
     Ok(VehicleRunInfo {
         run: run_stats,

@@ -14,7 +14,7 @@ use super::axlebox::journal_force;
 use super::bodies::{apply, gather, point_motion};
 use super::contact::hertz_force;
 use super::excitation_input::{RailProfile, WheelProfile};
-use super::integrator::Dynamics;
+use super::integrator::{Dynamics, ImplicitDamper};
 use super::track::VerticalTrack;
 use super::track_lateral::LateralTrack;
 use super::vehicle::{VehicleLayout, SIDE_SIGN};
@@ -39,6 +39,22 @@ pub struct WheelContactState {
 pub trait TangentialContact: Send + Sync {
     /// Force on the wheel at its contact point, vehicle frame: [longitudinal, lateral], N.
     fn forces(&self, w: &WheelContactState) -> [f64; 2];
+    /// Tangent lateral damping −∂F_y/∂(lateral velocity) at `w` (N·s/m, ≥ 0), given the forces
+    /// `f` there: what the integrator treats implicitly (see
+    /// [`super::integrator::ImplicitDamper`]). Default: a one-sided finite difference with a
+    /// velocity step of 1e-7 V (a creepage step of 1e-7: inside the linear range of every
+    /// saturation law, ~0.7 N of force against rounding of ~1e-11 N).
+    fn lateral_damping(&self, w: &WheelContactState, f: [f64; 2]) -> f64 {
+        let du = 1e-7 * w.speed.max(1.0);
+        let mut w2 = *w;
+        w2.lateral_velocity += du;
+        let c = -(self.forces(&w2)[1] - f[1]) / du;
+        if c.is_finite() {
+            c.max(0.0)
+        } else {
+            0.0
+        }
+    }
 }
 
 /// Tangential contact switched off: only for analyses in which every lateral coordinate is
@@ -187,6 +203,12 @@ pub struct CoupledModel {
     phi_t: Vec<f64>,
     /// Set by [`Dynamics::forces`] when a bearing force is non-finite or absurd.
     bearing_fault: Option<BearingFault>,
+    /// The lateral creep damper of each wheel ([bogie][axle][side] flattened), updated by every
+    /// force evaluation: treated implicitly by the integrator.
+    dampers: Vec<ImplicitDamper>,
+    /// Declare the creep dampers to the integrator (default). `false` integrates the creep
+    /// force explicitly, as model revision 2 did: only for the test that shows why not.
+    pub implicit_creep: bool,
 }
 
 impl CoupledModel {
@@ -243,7 +265,31 @@ impl CoupledModel {
             .map(|j| crate::bearing::position_of_roller(j, z))
             .collect();
         positions.sort_unstable();
+        let ny = track_l.bending.modes();
+        let nt = track_l.torsion.modes();
+        let dampers = (0..8)
+            .map(|k| {
+                let (i, j, s) = (k / 4, (k / 2) % 2, k % 2);
+                ImplicitDamper {
+                    name: format!(
+                        "wheel{}_{}_lateral_creep",
+                        2 * i + j + 1,
+                        ["left", "right"][s]
+                    ),
+                    c: 0.0,
+                    head: vec![(
+                        layout.mb.bodies[layout.idx.wheelsets[i][j]].dofs[1]
+                            .expect("wheelsets have a lateral DOF"),
+                        1.0,
+                    )],
+                    block_start: l_off[i][s],
+                    block: vec![0.0; ny + nt],
+                }
+            })
+            .collect();
         CoupledModel {
+            dampers,
+            implicit_creep: true,
             positions,
             phi_v: vec![0.0; track_v.modes()],
             phi_y: vec![0.0; track_l.bending.modes()],
@@ -486,6 +532,22 @@ impl Dynamics for CoupledModel {
                         normal_force: n,
                     };
                     let [fx, fy] = self.tangential.forces(&state);
+                    // The creep damper between wheelset and rail head, g = ∂u/∂v for the
+                    // relative lateral velocity u used above: +1 on the wheelset's lateral DOF,
+                    // −φ_y on the rail's bending modes, +h φ_t on its torsion modes.
+                    let d = &mut self.dampers[Self::bearing_index(i, j, s)];
+                    d.c = if self.implicit_creep {
+                        self.tangential.lateral_damping(&state, [fx, fy])
+                    } else {
+                        0.0
+                    };
+                    let (gy, gt) = d.block.split_at_mut(ny);
+                    for (g, p) in gy.iter_mut().zip(&self.phi_y) {
+                        *g = -p;
+                    }
+                    for (g, p) in gt.iter_mut().zip(&self.phi_t) {
+                        *g = h * p;
+                    }
                     self.normal_force[i][j][s] = n;
                     self.lateral_force[i][j][s] = fy;
                     apply(w, &rc, &[fx, fy, n], f);
@@ -501,6 +563,69 @@ impl Dynamics for CoupledModel {
                     for (fk, p) in f[ol + ny..ol + ny + nt].iter_mut().zip(&self.phi_t) {
                         *fk += h * fy * p;
                     }
+                }
+            }
+        }
+    }
+
+    fn implicit_dampers(&self) -> &[ImplicitDamper] {
+        &self.dampers
+    }
+
+    fn dof_groups(&self) -> Vec<(String, Vec<usize>)> {
+        let l = &self.layout;
+        let boxes: Vec<usize> = l
+            .idx
+            .boxes
+            .iter()
+            .flatten()
+            .flatten()
+            .flat_map(|&b| l.mb.bodies[b].dofs.iter().flatten().copied())
+            .collect();
+        let base = l.offset + l.dofs;
+        let bodies: Vec<usize> = (0..base).filter(|i| !boxes.contains(i)).collect();
+        let nv = self.track_v.dofs();
+        let nl = self.track_l.dofs();
+        let rail_v: Vec<usize> = (base..base + 4 * nv).collect();
+        let rail_l: Vec<usize> = (base + 4 * nv..base + 4 * nv + 4 * nl).collect();
+        vec![
+            ("vehicle_bodies".to_string(), bodies),
+            ("axle_boxes".to_string(), boxes),
+            ("rails_vertical_and_supports".to_string(), rail_v),
+            ("rails_lateral_and_torsion".to_string(), rail_l),
+        ]
+    }
+
+    fn health_channel_names(&self) -> Vec<String> {
+        let mut v = Vec::with_capacity(40);
+        for b in bearing_names() {
+            for c in ["x", "y", "z"] {
+                v.push(format!("{b}_journal_force_{c}_n"));
+            }
+        }
+        for i in 0..2 {
+            for j in 0..2 {
+                for s in ["left", "right"] {
+                    v.push(format!("wheel{}_{s}_normal_force_n", 2 * i + j + 1));
+                    v.push(format!("wheel{}_{s}_lateral_force_n", 2 * i + j + 1));
+                }
+            }
+        }
+        v
+    }
+
+    fn health_channel_values(&self, out: &mut [f64]) {
+        let mut c = 0;
+        for f in &self.journal_forces {
+            out[c..c + 3].copy_from_slice(f);
+            c += 3;
+        }
+        for i in 0..2 {
+            for j in 0..2 {
+                for s in 0..2 {
+                    out[c] = self.normal_force[i][j][s];
+                    out[c + 1] = self.lateral_force[i][j][s];
+                    c += 2;
                 }
             }
         }

@@ -9,8 +9,101 @@
 //! ψ = φ = ½, and ψ = φ = 0 on the first step (which has no A₋). Nonlinear forces (Hertz contact,
 //! rollers) are evaluated at the predicted state without iteration, as the method intends.
 //! Stable for ω_max Δt < 2 without damping.
+//!
+//! **Stiff dampers.** The velocity update is the two-step Adams–Bashforth rule, which is stable
+//! for a damping rate κ = c/m only while κΔt < 1 (0.94 at ωΔt = 0.5). The wheel–rail creep force
+//! is such a damper between a heavy wheelset and the light rail head (c = f22/V ≈ 1e5 N·s/m on
+//! ≈ 3 kg of modal mass: κΔt ≈ 1.5 at 250 km/h, more at lower speed), so a system may declare
+//! rank-one dampers c g gᵀ ([`ImplicitDamper`]) that the step treats linearly implicitly
+//! (a W-method): both acceleration combinations of the step are multiplied by
+//! P = Π (I + Δt c M⁻¹ g gᵀ)⁻¹ (Sherman–Morrison, O(len g) each):
+//!
+//! ```text
+//! X₊ = X + V Δt + P[(½ + ψ) A − ψ A₋] Δt²
+//! V₊ = V + P[(1 + φ) A − φ A₋] Δt
+//! ```
+//!
+//! Forces are still evaluated in full at the predicted state, so a steady state is exact and
+//! motions slow against 1/κ are untouched (P → I on them to O(Δt/τ)); only the fast relaxation
+//! along M⁻¹g, whose time constant m/c (≈ 27 µs) is below the model's resolution anyway, is
+//! damped instead of amplified. Stability (scalar model a = −ω²x − κv with the damper implicit):
+//! spectral radius ≤ 1 for every κΔt ≥ 0 and ωΔt ≤ 1.5 (checked in the tests below and in
+//! `tests/numerical_integrity.rs` on the coupled model); P is an M-norm contraction, so several
+//! dampers applied in sequence stay stable. Accuracy: first order along the damper direction
+//! (a W-method with the exact Jacobian there), second order elsewhere.
 
 use crate::error::Error;
+
+/// A velocity-proportional coupling f = −c g (gᵀv) that the integrator treats linearly
+/// implicitly (see the module doc): g has a few scattered entries `head` and one contiguous
+/// block `block` starting at state index `block_start`; `c` ≥ 0 is the tangent damping
+/// coefficient −∂f/∂(gᵀv) at the last force evaluation. The force itself stays in
+/// [`Dynamics::forces`]; this only tells the step how stiff it is.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ImplicitDamper {
+    /// What it is (for step-limit reports), e.g. "wheel 1 left lateral creep".
+    pub name: String,
+    pub c: f64,
+    pub head: Vec<(usize, f64)>,
+    pub block_start: usize,
+    pub block: Vec<f64>,
+}
+
+impl ImplicitDamper {
+    /// gᵀ w.
+    #[inline]
+    fn dot(&self, w: &[f64]) -> f64 {
+        let mut s: f64 = self.head.iter().map(|&(i, g)| g * w[i]).sum();
+        let b = &w[self.block_start..self.block_start + self.block.len()];
+        // Four accumulators: the block is a few hundred terms.
+        let mut acc = [0.0; 4];
+        let mut ch = self.block.chunks_exact(4);
+        let mut cw = b.chunks_exact(4);
+        for (g, x) in (&mut ch).zip(&mut cw) {
+            for k in 0..4 {
+                acc[k] += g[k] * x[k];
+            }
+        }
+        for (g, x) in ch.remainder().iter().zip(cw.remainder()) {
+            s += g * x;
+        }
+        s + (acc[0] + acc[1]) + (acc[2] + acc[3])
+    }
+
+    /// gᵀ M⁻¹ g: the inverse of the effective mass the damper acts on, 1/kg.
+    pub fn inverse_mass(&self, inv_m: &[f64]) -> f64 {
+        let head: f64 = self.head.iter().map(|&(i, g)| g * g * inv_m[i]).sum();
+        let b = &inv_m[self.block_start..self.block_start + self.block.len()];
+        head + self
+            .block
+            .iter()
+            .zip(b)
+            .map(|(g, im)| g * g * im)
+            .sum::<f64>()
+    }
+
+    /// w ← (I + dt c M⁻¹ g gᵀ)⁻¹ w for the given gᵀM⁻¹g.
+    #[inline]
+    fn apply_inverse(&self, dt: f64, inv_m: &[f64], g_minv_g: f64, w: &mut [f64]) {
+        let hc = dt * self.c;
+        if hc <= 0.0 {
+            return;
+        }
+        let s = self.dot(w) * hc / (1.0 + hc * g_minv_g);
+        for &(i, g) in &self.head {
+            w[i] -= s * g * inv_m[i];
+        }
+        let o = self.block_start;
+        let n = self.block.len();
+        for ((wi, g), im) in w[o..o + n]
+            .iter_mut()
+            .zip(&self.block)
+            .zip(&inv_m[o..o + n])
+        {
+            *wi -= s * g * im;
+        }
+    }
+}
 
 /// A mechanical system with a diagonal mass matrix (modal or lumped coordinates).
 pub trait Dynamics {
@@ -45,6 +138,23 @@ pub trait Dynamics {
     fn location(&self, _t: f64) -> String {
         String::new()
     }
+    /// Stiff velocity couplings of the last [`forces`](Dynamics::forces) evaluation that the
+    /// step treats implicitly (see the module doc). Default: none.
+    fn implicit_dampers(&self) -> &[ImplicitDamper] {
+        &[]
+    }
+    /// Groups of degrees of freedom for the per-subsystem step limits (name, state indices).
+    /// Default: the whole system as one group.
+    fn dof_groups(&self) -> Vec<(String, Vec<usize>)> {
+        vec![("system".to_string(), (0..self.dofs()).collect())]
+    }
+    /// Number of internal force channels checked for numerical health at every step (see
+    /// [`super::health`]). Default: none.
+    fn health_channel_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Values of the health channels at the last force evaluation, written into `out`.
+    fn health_channel_values(&self, _out: &mut [f64]) {}
 }
 
 /// Integrator parameters.
@@ -70,6 +180,10 @@ pub struct Zhai {
     pub a: Vec<f64>,
     a_prev: Vec<f64>,
     f: Vec<f64>,
+    /// 1/m per DOF and scratch for the implicit-damper step.
+    inv_m: Vec<f64>,
+    ax: Vec<f64>,
+    av: Vec<f64>,
     pub steps: u64,
     first: bool,
     /// |x| above which a state counts as runaway, per DOF (set from the static state).
@@ -89,6 +203,9 @@ impl Zhai {
             a: vec![0.0; n],
             a_prev: vec![0.0; n],
             f: vec![0.0; n],
+            inv_m: sys.mass().iter().map(|m| 1.0 / m).collect(),
+            ax: vec![0.0; n],
+            av: vec![0.0; n],
             steps: 0,
             first: true,
             runaway: vec![f64::INFINITY; n],
@@ -99,9 +216,8 @@ impl Zhai {
 
     fn eval<S: Dynamics>(&mut self, sys: &mut S) {
         sys.forces(self.t, &self.x, &self.v, &mut self.f);
-        let m = sys.mass();
-        for ((a, f), m) in self.a.iter_mut().zip(&self.f).zip(m) {
-            *a = f / m;
+        for ((a, f), im) in self.a.iter_mut().zip(&self.f).zip(&self.inv_m) {
+            *a = f * im;
         }
     }
 
@@ -134,16 +250,45 @@ impl Zhai {
             (self.params.psi, self.params.phi)
         };
         let dt2 = dt * dt;
-        // Iterators rather than indices: no bounds checks, so the loop vectorises.
-        for (((x, v), &a), &ap) in self
-            .x
-            .iter_mut()
-            .zip(self.v.iter_mut())
-            .zip(&self.a)
-            .zip(&self.a_prev)
-        {
-            *x += *v * dt + (0.5 + psi) * a * dt2 - psi * ap * dt2;
-            *v += (1.0 + phi) * a * dt - phi * ap * dt;
+        let dampers = sys.implicit_dampers();
+        if dampers.is_empty() {
+            // Iterators rather than indices: no bounds checks, so the loop vectorises.
+            for (((x, v), &a), &ap) in self
+                .x
+                .iter_mut()
+                .zip(self.v.iter_mut())
+                .zip(&self.a)
+                .zip(&self.a_prev)
+            {
+                *x += *v * dt + (0.5 + psi) * a * dt2 - psi * ap * dt2;
+                *v += (1.0 + phi) * a * dt - phi * ap * dt;
+            }
+        } else {
+            for (((ax, av), &a), &ap) in self
+                .ax
+                .iter_mut()
+                .zip(self.av.iter_mut())
+                .zip(&self.a)
+                .zip(&self.a_prev)
+            {
+                *ax = (0.5 + psi) * a - psi * ap;
+                *av = (1.0 + phi) * a - phi * ap;
+            }
+            for d in dampers {
+                let gmg = d.inverse_mass(&self.inv_m);
+                d.apply_inverse(dt, &self.inv_m, gmg, &mut self.ax);
+                d.apply_inverse(dt, &self.inv_m, gmg, &mut self.av);
+            }
+            for (((x, v), &ax), &av) in self
+                .x
+                .iter_mut()
+                .zip(self.v.iter_mut())
+                .zip(&self.ax)
+                .zip(&self.av)
+            {
+                *x += *v * dt + ax * dt2;
+                *v += av * dt;
+            }
         }
         std::mem::swap(&mut self.a, &mut self.a_prev);
         self.t += dt;
@@ -208,11 +353,21 @@ pub fn static_equilibrium<S: Dynamics>(
     let mut x = x0;
     let mut f = vec![0.0; n];
     let mut fp = vec![0.0; n];
+    // Stall detection (deterministic, unlike a wall-clock cap): Newton has failed when the line
+    // search finds no decrease in 3 consecutive iterations, or when 10 iterations reduce the
+    // residual by less than half (a state with no equilibrium nearby, e.g. a curve whose
+    // uncompensated acceleration the contact cannot carry).
+    let mut no_decrease = 0;
+    let mut history: Vec<f64> = Vec::new();
     for iter in 0..50 {
         sys.forces(0.0, &x, &zero, &mut f);
         let res = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if res <= tol_force {
             return Ok(x);
+        }
+        history.push(res);
+        if no_decrease >= 3 || (iter >= 10 && res > 0.5 * history[iter - 10]) {
+            break;
         }
         let mut j = DMatrix::<f64>::zeros(n, n);
         for c in 0..n {
@@ -241,7 +396,12 @@ pub fn static_equilibrium<S: Dynamics>(
             }
             sys.forces(0.0, &xn, &zero, &mut fp);
             let rn = fp.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            if rn < res || lambda < 1e-6 {
+            if rn < res {
+                no_decrease = 0;
+                break;
+            }
+            if lambda < 1e-6 {
+                no_decrease += 1;
                 break;
             }
             lambda *= 0.5;
@@ -259,62 +419,228 @@ pub fn static_equilibrium<S: Dynamics>(
     Err(Error::numerical(
         "static equilibrium",
         format!(
-            "no convergence in 50 Newton iterations; largest force residual {res:e} in {}",
+            "no convergence after {} Newton iterations ({}); largest force residual {res:e} N in {} (tolerance {tol_force:e} N): no static equilibrium near the start state",
+            history.len(),
+            if no_decrease >= 3 {
+                "the line search found no decrease"
+            } else if history.len() >= 50 {
+                "iteration limit"
+            } else {
+                "the residual stalled"
+            },
             sys.dof_name(imax)
         ),
     ))
 }
 
+/// Largest eigenvalue magnitude of a linear operator restricted to the coordinates `mask`, by
+/// power iteration (deterministic start vector with every masked component present; 300
+/// iterations at most, relative change 1e-4).
+fn power_iteration(n: usize, mask: &[usize], mut apply: impl FnMut(&[f64], &mut [f64])) -> f64 {
+    let mut u = vec![0.0; n];
+    for &i in mask {
+        u[i] = 1.0 + ((i * 7919) % 13) as f64 / 13.0;
+    }
+    let mut w = vec![0.0; n];
+    let mut lambda = 0.0;
+    for _ in 0..300 {
+        let norm = mask.iter().map(|&i| u[i] * u[i]).sum::<f64>().sqrt();
+        if norm == 0.0 || !norm.is_finite() {
+            break;
+        }
+        for &i in mask {
+            u[i] /= norm;
+        }
+        apply(&u, &mut w);
+        // Restricted to the mask: the other coordinates are held (clamped).
+        let l = mask.iter().map(|&i| w[i] * w[i]).sum::<f64>().sqrt();
+        u.fill(0.0);
+        for &i in mask {
+            u[i] = w[i];
+        }
+        if (l - lambda).abs() <= 1e-4 * l.abs() {
+            return l;
+        }
+        lambda = l;
+    }
+    lambda
+}
+
 /// Highest natural angular frequency of the system linearised at `x` (rad/s), by power iteration
-/// on M⁻¹K with finite-difference stiffness-vector products. Damping is ignored (it only lowers
-/// the stability limit slightly: ω Δt < 1.8 at 5 % damping against 2 undamped).
-pub fn highest_frequency<S: Dynamics>(sys: &mut S, x: &[f64]) -> f64 {
+/// on M⁻¹K with finite-difference stiffness-vector products, over the coordinates `mask` (the
+/// others held). Damping is not part of it: see [`step_limits`].
+pub fn highest_frequency_of<S: Dynamics>(sys: &mut S, x: &[f64], mask: &[usize]) -> f64 {
     let n = sys.dofs();
     let zero = vec![0.0; n];
     let mut f0 = vec![0.0; n];
     let mut f1 = vec![0.0; n];
     sys.forces(0.0, x, &zero, &mut f0);
     let m: Vec<f64> = sys.mass().to_vec();
-    // Deterministic start vector with every component present.
-    let mut u: Vec<f64> = (0..n)
-        .map(|i| 1.0 + ((i * 7919) % 13) as f64 / 13.0)
-        .collect();
-    let mut lambda = 0.0;
     let mut xp = x.to_vec();
-    for _ in 0..300 {
-        let norm = u.iter().map(|v| v * v).sum::<f64>().sqrt();
-        for v in u.iter_mut() {
-            *v /= norm;
-        }
-        let h = 1e-9;
+    let h = 1e-9;
+    let lambda = power_iteration(n, mask, |u, w| {
         for i in 0..n {
             xp[i] = x[i] + h * u[i];
         }
         sys.forces(0.0, &xp, &zero, &mut f1);
         // w = M⁻¹ K u = −M⁻¹ (F(x + h u) − F(x))/h
-        let mut w: Vec<f64> = (0..n).map(|i| -(f1[i] - f0[i]) / h / m[i]).collect();
-        // |w| for unit u converges to the dominant eigenvalue of M⁻¹K.
-        let l = w.iter().map(|v| v * v).sum::<f64>().sqrt();
-        std::mem::swap(&mut u, &mut w);
-        if (l - lambda).abs() <= 1e-4 * l.abs() {
-            lambda = l;
-            break;
+        for i in 0..n {
+            w[i] = -(f1[i] - f0[i]) / h / m[i];
         }
-        lambda = l;
-    }
+    });
     lambda.max(0.0).sqrt()
 }
 
-/// Default fraction of the stability limit 2/ω_max used as the time step. Zhai's method with
+/// Highest natural angular frequency of the whole system linearised at `x` (rad/s).
+pub fn highest_frequency<S: Dynamics>(sys: &mut S, x: &[f64]) -> f64 {
+    let all: Vec<usize> = (0..sys.dofs()).collect();
+    highest_frequency_of(sys, x, &all)
+}
+
+/// Largest damping rate κ = eigenvalue of M⁻¹C (1/s) of the explicitly integrated damping at
+/// `x` over the coordinates `mask`: finite-difference velocity products −∂F/∂v·u minus the part
+/// of the declared [`ImplicitDamper`]s, which the step treats implicitly.
+pub fn highest_damping_rate_of<S: Dynamics>(sys: &mut S, x: &[f64], mask: &[usize]) -> f64 {
+    let n = sys.dofs();
+    let zero = vec![0.0; n];
+    let mut f0 = vec![0.0; n];
+    let mut f1 = vec![0.0; n];
+    sys.forces(0.0, x, &zero, &mut f0);
+    let implicit: Vec<ImplicitDamper> = sys.implicit_dampers().to_vec();
+    let m: Vec<f64> = sys.mass().to_vec();
+    let mut vp = vec![0.0; n];
+    // 1 µm/s: far inside the linear creep range (creepage ~1e-8), far above rounding.
+    let h = 1e-6;
+    let lambda = power_iteration(n, mask, |u, w| {
+        for i in 0..n {
+            vp[i] = h * u[i];
+        }
+        sys.forces(0.0, x, &vp, &mut f1);
+        for i in 0..n {
+            w[i] = -(f1[i] - f0[i]) / h;
+        }
+        for d in &implicit {
+            let s = d.c * d.dot(u);
+            for &(i, g) in &d.head {
+                w[i] -= s * g;
+            }
+            for (k, g) in d.block.iter().enumerate() {
+                w[d.block_start + k] -= s * g;
+            }
+        }
+        for i in 0..n {
+            w[i] /= m[i];
+        }
+    });
+    lambda.max(0.0)
+}
+
+/// Default fraction of the stability limit used as the time step. Zhai's method with
 /// ψ = φ = ½ is second-order accurate and gains energy slowly in undamped oscillation (its
 /// velocity update is the two-step Adams–Bashforth rule); at 0.25 the undamped wheelset-on-track
 /// test drifts by 0.08 % of its vibration energy in one simulated second (0.7 gives 0.6 %),
 /// inside the 0.1 % the energy check requires. Override per case with `time_step_s`.
 pub const DEFAULT_STEP_SAFETY: f64 = 0.25;
 
-/// Time step from the stiffest element: `safety` × 2/ω_max at the state `x`.
+/// One subsystem's explicit stability limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SubsystemLimit {
+    pub name: String,
+    /// Highest natural angular frequency with the other subsystems held, rad/s.
+    pub omega_max: f64,
+    /// Highest explicit damping rate (eigenvalue of M⁻¹C), 1/s.
+    pub damping_rate_max: f64,
+    /// safety × min(2/ω_max, 1/κ_max), s.
+    pub limit_s: f64,
+}
+
+/// What limits the time step: every subsystem's explicit limit, the whole system's, and the
+/// step that the implicitly treated dampers would need if they were explicit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepLimits {
+    pub safety: f64,
+    /// Per [`Dynamics::dof_groups`] group, then the whole system ("whole_system").
+    pub subsystems: Vec<SubsystemLimit>,
+    /// Per implicit damper: 1/(c gᵀM⁻¹g), the Adams–Bashforth limit it would impose (s); not a
+    /// limit of this integrator.
+    pub implicit_explicit_equivalent: Vec<(String, f64)>,
+    /// The smallest of the subsystem limits, s.
+    pub dt: f64,
+    pub limited_by: String,
+}
+
+/// Explicit stability limit for the highest frequency ω and damping rate κ: the undamped limit
+/// ωΔt < 2 and the Adams–Bashforth damper limit κΔt < 1, each scaled by `safety`. The safety
+/// margin covers their combination: at ωΔt ≤ 0.5 and κΔt ≤ 0.25 the step's spectral radius is
+/// ≤ 1 (test `combined_limits_are_stable`); the exact damped limit at ωΔt = 0.5 is κΔt = 0.94.
+pub fn explicit_limit(omega: f64, kappa: f64, safety: f64) -> f64 {
+    let a = if omega > 0.0 {
+        2.0 / omega
+    } else {
+        f64::INFINITY
+    };
+    let b = if kappa > 0.0 {
+        1.0 / kappa
+    } else {
+        f64::INFINITY
+    };
+    safety * a.min(b)
+}
+
+/// The time step and the limit each subsystem imposes, at the state `x` (normally the static
+/// equilibrium at the running speed, so that the creep tangents are those of the running state).
+pub fn step_limits<S: Dynamics>(sys: &mut S, x: &[f64], safety: f64) -> StepLimits {
+    let n = sys.dofs();
+    let mut groups = sys.dof_groups();
+    if groups.len() > 1 || groups.first().map(|g| g.1.len()) != Some(n) {
+        groups.push(("whole_system".to_string(), (0..n).collect()));
+    } else {
+        groups[0].0 = "whole_system".to_string();
+    }
+    let mut subsystems = Vec::with_capacity(groups.len());
+    for (name, mask) in &groups {
+        let omega = highest_frequency_of(sys, x, mask);
+        let kappa = highest_damping_rate_of(sys, x, mask);
+        subsystems.push(SubsystemLimit {
+            name: name.clone(),
+            omega_max: omega,
+            damping_rate_max: kappa,
+            limit_s: explicit_limit(omega, kappa, safety),
+        });
+    }
+    // The implicit dampers at the running state.
+    let zero = vec![0.0; n];
+    let mut f = vec![0.0; n];
+    sys.forces(0.0, x, &zero, &mut f);
+    let inv_m: Vec<f64> = sys.mass().iter().map(|m| 1.0 / m).collect();
+    let implicit_explicit_equivalent = sys
+        .implicit_dampers()
+        .iter()
+        .map(|d| {
+            let k = d.c * d.inverse_mass(&inv_m);
+            (
+                d.name.clone(),
+                if k > 0.0 { 1.0 / k } else { f64::INFINITY },
+            )
+        })
+        .collect();
+    let best = subsystems
+        .iter()
+        .min_by(|a, b| a.limit_s.total_cmp(&b.limit_s))
+        .expect("at least one group");
+    StepLimits {
+        safety,
+        dt: best.limit_s,
+        limited_by: best.name.clone(),
+        implicit_explicit_equivalent,
+        subsystems,
+    }
+}
+
+/// Time step from the stiffest element and the fastest explicit damping: the smallest
+/// subsystem limit of [`step_limits`].
 pub fn choose_time_step<S: Dynamics>(sys: &mut S, x: &[f64], safety: f64) -> f64 {
-    safety * 2.0 / highest_frequency(sys, x)
+    step_limits(sys, x, safety).dt
 }
 
 /// A system with some coordinates held at zero by stiff restraints (k = 1e9 per coordinate):
@@ -346,5 +672,171 @@ impl<S: Dynamics> Dynamics for Restrained<'_, S> {
     }
     fn location(&self, t: f64) -> String {
         self.inner.location(t)
+    }
+    fn implicit_dampers(&self) -> &[ImplicitDamper] {
+        self.inner.implicit_dampers()
+    }
+    fn dof_groups(&self) -> Vec<(String, Vec<usize>)> {
+        self.inner.dof_groups()
+    }
+    fn health_channel_names(&self) -> Vec<String> {
+        self.inner.health_channel_names()
+    }
+    fn health_channel_values(&self, out: &mut [f64]) {
+        self.inner.health_channel_values(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One mass on a spring (ω) and a damper c to ground, optionally declared implicit.
+    struct Oscillator {
+        m: [f64; 1],
+        k: f64,
+        c: f64,
+        dampers: Vec<ImplicitDamper>,
+    }
+
+    impl Oscillator {
+        fn new(omega: f64, kappa: f64, implicit: bool) -> Self {
+            let m = 2.8;
+            let c = kappa * m;
+            Oscillator {
+                m: [m],
+                k: m * omega * omega,
+                c,
+                dampers: if implicit {
+                    vec![ImplicitDamper {
+                        name: "d".into(),
+                        c,
+                        head: vec![(0, 1.0)],
+                        block_start: 0,
+                        block: Vec::new(),
+                    }]
+                } else {
+                    Vec::new()
+                },
+            }
+        }
+    }
+
+    impl Dynamics for Oscillator {
+        fn dofs(&self) -> usize {
+            1
+        }
+        fn mass(&self) -> &[f64] {
+            &self.m
+        }
+        fn forces(&mut self, _t: f64, x: &[f64], v: &[f64], f: &mut [f64]) {
+            f[0] = -self.k * x[0] - self.c * v[0];
+        }
+        fn dof_name(&self, _i: usize) -> String {
+            "x".into()
+        }
+        fn implicit_dampers(&self) -> &[ImplicitDamper] {
+            &self.dampers
+        }
+    }
+
+    /// Largest |v|·dt over the last 100 of `steps` steps, from x = 1, v = 1/dt (a growing mode
+    /// shows in the velocity; with ω = 0 the position only drifts to its rest).
+    fn late_amplitude(omega: f64, kappa: f64, implicit: bool, dt: f64, steps: usize) -> f64 {
+        let mut s = Oscillator::new(omega, kappa, implicit);
+        let mut z = Zhai::new(&mut s, dt, vec![1.0], vec![1.0 / dt]);
+        z.runaway = vec![1e30];
+        let mut late: f64 = 0.0;
+        for i in 0..steps {
+            if z.step(&mut s).is_err() {
+                return f64::INFINITY;
+            }
+            if i + 100 >= steps {
+                late = late.max((z.v[0] * dt).abs());
+            }
+        }
+        late
+    }
+
+    #[test]
+    fn explicit_damper_alternates_beyond_kappa_dt_one_and_the_implicit_one_never_does() {
+        let dt = 4e-5;
+        // κΔt = 1.5 (the creep damper at 250 km/h), no spring: the explicit velocity update
+        // z² − (1 − 1.5q) z − 0.5q = 0 has the root z = −1.69 at q = 1.5, an alternation that
+        // grows 1.69× per step (10⁹¹ after 400 steps); the implicit one decays.
+        assert!(late_amplitude(0.0, 1.5 / dt, false, dt, 400) > 1e6);
+        for q in [0.5, 1.5, 5.0, 50.0, 1e4] {
+            for wh in [0.0, 0.5, 1.0, 1.5] {
+                let a = late_amplitude(wh / dt, q / dt, true, dt, 4000);
+                assert!(a <= 1.0 + 1e-9, "κΔt {q}, ωΔt {wh}: amplitude {a}");
+            }
+        }
+    }
+
+    #[test]
+    fn implicit_damper_keeps_slow_damped_motion_accurate() {
+        // ω = 2π·5 Hz, ζ = 0.3 on a step where κΔt ≪ 1: the implicit and explicit updates agree
+        // with the exact free decay to 1e-3 of the amplitude (both second-order accurate in
+        // the slow motion; the implicit factor differs from 1 by κΔt = 8e-4).
+        let dt = 4e-5;
+        let omega = 2.0 * std::f64::consts::PI * 5.0;
+        let zeta = 0.3;
+        let kappa = 2.0 * zeta * omega;
+        let steps = 5000; // 0.2 s
+        let exact = {
+            let wd = omega * (1.0 - zeta * zeta).sqrt();
+            let t = steps as f64 * dt;
+            (-zeta * omega * t).exp() * ((wd * t).cos() + zeta * omega / wd * (wd * t).sin())
+        };
+        for implicit in [false, true] {
+            let mut s = Oscillator::new(omega, kappa, implicit);
+            let mut z = Zhai::new(&mut s, dt, vec![1.0], vec![0.0]);
+            for _ in 0..steps {
+                z.step(&mut s).unwrap();
+            }
+            assert!(
+                (z.x[0] - exact).abs() < 1e-3,
+                "implicit {implicit}: {} vs {exact}",
+                z.x[0]
+            );
+        }
+    }
+
+    /// Spectral radius of one explicit Zhai step (ψ = φ = ½) of a = −ω²x − κv, for ωΔt, κΔt.
+    fn spectral_radius(wh: f64, q: f64) -> f64 {
+        // State (x, vΔt, aΔt²) after one step, as columns of the step's matrix.
+        let step = |x: f64, v: f64, ap: f64| {
+            let a = -wh * wh * x - q * v;
+            [x + v + a - 0.5 * ap, v + 1.5 * a - 0.5 * ap, a]
+        };
+        let cols = [
+            step(1.0, 0.0, 0.0),
+            step(0.0, 1.0, 0.0),
+            step(0.0, 0.0, 1.0),
+        ];
+        let m = nalgebra::Matrix3::from_fn(|r, c| cols[c][r]);
+        m.complex_eigenvalues()
+            .iter()
+            .map(|z| z.norm())
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn combined_limits_are_stable() {
+        // At the default safety (ωΔt ≤ 0.5, κΔt ≤ 0.25) every combination is stable; the
+        // exact damped limit at ωΔt = 0.5 lies at κΔt = 0.94 (so the margin is 3.7×).
+        for i in 0..=20 {
+            for j in 0..=20 {
+                let (wh, q) = (0.5 * i as f64 / 20.0, 0.25 * j as f64 / 20.0);
+                let r = spectral_radius(wh, q);
+                assert!(r <= 1.0 + 1e-9, "ωΔt {wh}, κΔt {q}: {r}");
+            }
+        }
+        assert!(spectral_radius(0.5, 0.93) <= 1.0 + 1e-9);
+        assert!(spectral_radius(0.5, 0.95) > 1.0);
+        assert!(spectral_radius(0.0, 1.01) > 1.0);
+        // explicit_limit is the smaller of the two, times the safety.
+        assert_eq!(explicit_limit(100.0, 10.0, 0.25), 0.25 * 0.02);
+        assert_eq!(explicit_limit(100.0, 1000.0, 0.25), 0.25 * 0.001);
     }
 }

@@ -9,6 +9,7 @@ pub mod contact;
 pub mod coupled;
 pub mod creep;
 pub mod excitation_input;
+pub mod health;
 pub mod integrator;
 pub mod modal_beam;
 pub mod observers;

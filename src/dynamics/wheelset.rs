@@ -159,6 +159,17 @@ impl Dynamics for WheelsetOnTrack {
         self.mass.len()
     }
 
+    fn health_channel_names(&self) -> Vec<String> {
+        WHEELSET_CHANNELS[..2]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    }
+
+    fn health_channel_values(&self, out: &mut [f64]) {
+        out[..2].copy_from_slice(&self.contact_force);
+    }
+
     fn mass(&self) -> &[f64] {
         &self.mass
     }

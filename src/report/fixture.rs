@@ -148,9 +148,11 @@ pub fn sample_report() -> Report {
             speed_kmh: 300.0,
             weight_km: 2_400_000.0,
             simulated_s: 1.0,
+            numerical_health: None,
         }],
         bearings: (0..8).map(bearing).collect(),
         worst_bearing: "axlebox2_right".into(),
+        numerical_health: None,
         timing: Timing {
             wall_time_s: 1.0,
             simulated_s: 1.0,

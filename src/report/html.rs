@@ -275,6 +275,9 @@ pub fn render(r: &Report) -> String {
     if let Some(text) = r.wheel_rail_summary() {
         let _ = write!(body, "<h2>Wheel–rail contact</h2><p>{}</p>", esc(&text));
     }
+    if let Some(text) = r.numerical_health_summary() {
+        let _ = write!(body, "<h2>Numerical health</h2><p>{}</p>", esc(&text));
+    }
     // Plots.
     let l10: Vec<(String, f64)> = r
         .bearings

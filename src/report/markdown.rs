@@ -88,6 +88,9 @@ pub fn render(r: &Report) -> String {
     if let Some(text) = r.wheel_rail_summary() {
         let _ = writeln!(s, "\n## Wheel–rail contact\n\n{text}");
     }
+    if let Some(text) = r.numerical_health_summary() {
+        let _ = writeln!(s, "\n## Numerical health\n\n{text}");
+    }
     let _ = writeln!(s, "\n## Conditions\n");
     let _ = writeln!(
         s,

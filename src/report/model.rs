@@ -30,6 +30,9 @@ pub struct Report {
     pub bearings: Vec<BearingReport>,
     /// Id of the bearing with the smallest `l10_km`.
     pub worst_bearing: String,
+    /// Numerical health over all conditions (absent in reports before model revision 3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub numerical_health: Option<RouteNumericalHealth>,
     /// Run-dependent fields (wall time, cache use): not covered by byte identity.
     pub timing: Timing,
 }
@@ -92,6 +95,26 @@ pub struct ConditionInfo {
     /// before model revision 2).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wheel_rail: Option<WheelRailInfo>,
+    /// High-frequency check of the condition's internal force channels at every step (absent
+    /// in reports before model revision 3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub numerical_health: Option<crate::dynamics::health::NumericalHealth>,
+}
+
+/// The route's numerical health: the worst condition's high-frequency share and every
+/// condition above the threshold ([`crate::dynamics::health`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RouteNumericalHealth {
+    pub conditions_checked: usize,
+    /// Ids of the conditions whose share exceeds the threshold (empty: all healthy).
+    pub unhealthy_conditions: Vec<String>,
+    pub worst_condition: String,
+    pub worst_channel: String,
+    /// Share of fluctuation energy above a quarter of the step rate in the worst channel, 0–1.
+    pub worst_hf_energy_share: f64,
+    pub threshold: f64,
+    pub healthy: bool,
 }
 
 /// Normal (vertical) wheel–rail forces of one condition, over its evaluated window, sampled at

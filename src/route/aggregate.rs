@@ -430,9 +430,11 @@ pub fn aggregate(
                 dipped_joint_spacing_m: c.joints.map(|j| j.spacing_m),
                 max_damage_per_km: worst,
                 wheel_rail: wheel_rail_info(&results[i].wheels),
+                numerical_health: Some(results[i].numerical_health.clone()),
             }
         })
         .collect();
+    let numerical_health = route_health(&conditions);
     let mut seeds: Vec<u64> = exp.conditions.iter().map(|c| c.seed).collect();
     seeds.sort_unstable();
     seeds.dedup();
@@ -462,6 +464,7 @@ pub fn aggregate(
         conditions,
         bearings,
         worst_bearing,
+        numerical_health: Some(numerical_health),
         timing: Timing {
             wall_time_s,
             conditions_simulated: stats.simulated,
@@ -510,4 +513,32 @@ fn wheel_rail_info(wheels: &[crate::route::condition::WheelResult]) -> Option<Wh
             .fold(0.0, f64::max),
         worst_wheel: worst.id.clone(),
     })
+}
+
+/// The worst condition's health and the list of unhealthy ones.
+fn route_health(conditions: &[ConditionInfo]) -> crate::report::RouteNumericalHealth {
+    let mut worst: Option<(&ConditionInfo, &crate::dynamics::health::NumericalHealth)> = None;
+    let mut unhealthy = Vec::new();
+    for c in conditions {
+        if let Some(h) = &c.numerical_health {
+            if !h.healthy {
+                unhealthy.push(c.id.clone());
+            }
+            if worst.is_none_or(|w| h.hf_energy_share > w.1.hf_energy_share) {
+                worst = Some((c, h));
+            }
+        }
+    }
+    crate::report::RouteNumericalHealth {
+        conditions_checked: conditions
+            .iter()
+            .filter(|c| c.numerical_health.is_some())
+            .count(),
+        healthy: unhealthy.is_empty(),
+        unhealthy_conditions: unhealthy,
+        worst_condition: worst.map(|w| w.0.id.clone()).unwrap_or_default(),
+        worst_channel: worst.map(|w| w.1.worst_channel.clone()).unwrap_or_default(),
+        worst_hf_energy_share: worst.map_or(0.0, |w| w.1.hf_energy_share),
+        threshold: crate::dynamics::health::HF_SHARE_THRESHOLD,
+    }
 }

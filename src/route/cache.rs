@@ -152,6 +152,8 @@ mod tests {
             positions: vec![-1, 0, 1],
             bearings: Vec::new(),
             wheels: Vec::new(),
+            numerical_health: crate::dynamics::health::HealthMonitor::new(Vec::new(), 0.0)
+                .report(4e-5),
             wall_time_s: 1.0,
         }
     }

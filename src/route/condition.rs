@@ -216,6 +216,9 @@ pub struct ConditionResult {
     /// The eight wheels' normal (vertical) wheel–rail forces over the window, `wheel1_left` …
     /// `wheel4_right`.
     pub wheels: Vec<WheelResult>,
+    /// High-frequency check of the internal force channels at every step of the window
+    /// (see [`crate::dynamics::health`]).
+    pub numerical_health: crate::dynamics::health::NumericalHealth,
     /// Wall time of the simulation, s (timing: not part of the report's byte identity).
     pub wall_time_s: f64,
 }
@@ -682,6 +685,7 @@ pub fn simulate_condition(
         positions: run.positions,
         bearings,
         wheels,
+        numerical_health: run.numerical_health,
         wall_time_s: run.wall_time_s,
     })
 }

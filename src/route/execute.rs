@@ -18,6 +18,7 @@ pub struct DynamicsRun {
     pub steps: u64,
     pub output_rate_hz: f64,
     pub wall_time_s: f64,
+    pub numerical_health: crate::dynamics::health::NumericalHealth,
 }
 
 /// Rail spacing used to turn a cant in mm into the track plane's angle: the nominal contact
@@ -89,6 +90,7 @@ pub fn run_dynamics(
         steps: info.run.steps,
         output_rate_hz: info.output_rate_hz,
         wall_time_s: start.elapsed().as_secs_f64(),
+        numerical_health: info.run.health,
     })
 }
 

@@ -27,8 +27,11 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// condition): the version alone would let a development build reuse entries computed by older
 /// physics under the same version number. History: 1 = first revision with an explicit number
 /// (0.1.0, rail roughness and curve hand in route files); 2 = condition results carry the wheels'
-/// normal wheel–rail forces (contact loss).
-pub const MODEL_REVISION: u32 = 2;
+/// normal wheel–rail forces (contact loss); 3 = the lateral creep force is integrated linearly
+/// implicitly (stable at the automatic step; revision 2 alternated at the step rate), the step
+/// limit includes explicit damping, condition results carry their numerical health, Newton's
+/// static solve stops when it stalls.
+pub const MODEL_REVISION: u32 = 3;
 
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {

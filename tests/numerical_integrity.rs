@@ -1,0 +1,266 @@
+//! Numerical integrity of the dynamics core (issue 17): the creep coupling is stable at the
+//! automatic step, that step is converged against a quarter of it on the paper's combined
+//! condition, the step limits and the numerical-health figures are in every summary, and the
+//! health check catches the explicit creep update that model revision 2 used.
+
+mod common;
+use axlelife::dynamics::coupled::{CoupledModel, Curve};
+use axlelife::dynamics::creep::WheelRailContactModel;
+use axlelife::dynamics::integrator::{static_equilibrium, step_limits, Dynamics};
+use common::{axlelife, write_file};
+use serde_json::Value;
+use std::path::Path;
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// A copy of a shipped case with another name, duration, output rate and channels, and an
+/// optional time step.
+fn case_variant(
+    dir: &Path,
+    base: &str,
+    name: &str,
+    duration_s: f64,
+    rate_hz: f64,
+    extra_channels: &[&str],
+    time_step_s: Option<f64>,
+) -> String {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("profiles/cases/{base}.yaml")),
+    )
+    .unwrap();
+    let mut out = String::new();
+    for line in text.lines() {
+        if line.starts_with("name:") {
+            out.push_str(&format!("name: {name}\n"));
+        } else if line.starts_with("duration_s:") {
+            out.push_str(&format!("duration_s: {duration_s}\n"));
+        } else if line.trim_start().starts_with("rate_hz:") {
+            out.push_str(&format!("  rate_hz: {rate_hz}\n"));
+        } else if line.trim_start().starts_with("channels:") {
+            out.push_str(line);
+            out.push('\n');
+            for c in extra_channels {
+                out.push_str(&format!("    - {c}\n"));
+            }
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    if let Some(dt) = time_step_s {
+        out.push_str(&format!("time_step_s: {dt:e}\n"));
+    }
+    let p = write_file(dir, &format!("{name}.yaml"), &out);
+    p.to_str().unwrap().to_string()
+}
+
+fn simulate(case: &str, out: &Path) -> Value {
+    let r = axlelife(&["simulate", case, "--out", out.to_str().unwrap()]);
+    assert_eq!(r.code, 0, "{case}: {}", r.stderr);
+    assert!(
+        !r.stderr.contains("numerically unhealthy"),
+        "{case}: {}",
+        r.stderr
+    );
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
+fn channel<'a>(s: &'a Value, name: &str) -> &'a Value {
+    s["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["channel"] == name)
+        .unwrap_or_else(|| panic!("no channel {name}"))
+}
+
+/// Largest |axial force| over the eight bearings, N.
+fn axial_max(s: &Value) -> f64 {
+    s["bearing_forces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| f(&b["axial_min_n"]).abs().max(f(&b["axial_max_n"]).abs()))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn on_smooth_straight_track_the_creep_forces_are_steady_at_the_automatic_step() {
+    let dir = tempfile::tempdir().unwrap();
+    // Recorded at every step (30 kHz output > the step rate): alternation cannot hide.
+    let lateral = [
+        "wheel1_left_lateral_force_n",
+        "wheel1_right_lateral_force_n",
+        "wheel4_left_lateral_force_n",
+    ];
+    let case = case_variant(
+        dir.path(),
+        "paper-none",
+        "none-short",
+        1.0,
+        30_000.0,
+        &lateral,
+        None,
+    );
+    let s = simulate(&case, &dir.path().join("out"));
+    let wheel_load = 55e3;
+    for name in lateral {
+        let c = channel(&s, name);
+        let (mean, rms) = (f(&c["mean"]), f(&c["rms"]));
+        let std = (rms * rms - mean * mean).max(0.0).sqrt();
+        // Issue 17: below 1 % of the wheel load after settling (model revision 2: 28 %, a
+        // period-2 alternation between −17.5 and +13.0 kN). Measured now: a few N.
+        assert!(
+            std < 0.01 * wheel_load,
+            "{name}: std {std} N, mean {mean} N"
+        );
+        assert!(
+            f(&c["max"]) - f(&c["min"]) < 0.02 * wheel_load,
+            "{name}: {c}"
+        );
+    }
+    // The summary says what limits the step and that the run is healthy.
+    let limits = s["time_step_limits"].as_object().unwrap();
+    for k in [
+        "vehicle_bodies",
+        "axle_boxes",
+        "rails_vertical_and_supports",
+        "rails_lateral_and_torsion",
+        "whole_system",
+    ] {
+        assert!(f(&limits[k]) > 0.0, "{k}: {limits:?}");
+    }
+    let dt = f(&s["time_step_s"]);
+    let smallest = limits.values().map(f).fold(f64::INFINITY, f64::min);
+    assert_eq!(dt, smallest, "the step is the smallest subsystem limit");
+    assert!(limits.contains_key(s["time_step_limited_by"].as_str().unwrap()));
+    // The creep dampers would need a step below today's if they were explicit (that is why
+    // they are implicit): κΔt = Δt/limit ≈ 1.6 at 250 km/h.
+    let creep = s["explicit_step_limits_of_implicit_dampers"]
+        .as_object()
+        .unwrap();
+    assert_eq!(creep.len(), 8);
+    for (k, v) in creep {
+        let ratio = dt / f(v);
+        assert!((1.2..2.2).contains(&ratio), "{k}: Δt/limit = {ratio}");
+    }
+    let h = &s["numerical_health"];
+    assert_eq!(h["channels_checked"], 40);
+    assert_eq!(h["healthy"], true, "{h}");
+    assert!(f(&h["hf_energy_share"]) < 0.01, "{h}");
+}
+
+#[test]
+fn the_paper_combined_condition_at_the_automatic_step_matches_a_quarter_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let channels = [
+        "wheel1_left_lateral_force_n",
+        "wheel2_right_lateral_force_n",
+    ];
+    // Shortened: 0.5 s settling + 0.5 s evaluated (the paper's cases run 3 s; the spectra are
+    // tested in paper_conditions.rs).
+    let full = case_variant(
+        dir.path(),
+        "paper-combined",
+        "combined-dt",
+        1.0,
+        5000.0,
+        &channels,
+        None,
+    );
+    let a = simulate(&full, &dir.path().join("dt"));
+    let dt = f(&a["time_step_s"]);
+    let quarter = case_variant(
+        dir.path(),
+        "paper-combined",
+        "combined-dt4",
+        1.0,
+        5000.0,
+        &channels,
+        Some(dt / 4.0),
+    );
+    let b = simulate(&quarter, &dir.path().join("dt4"));
+    assert_eq!(f(&b["time_step_s"]), dt / 4.0);
+    assert_eq!(b["time_step_limited_by"], "given");
+    let rel = |x: f64, y: f64| (x / y - 1.0).abs();
+    // Tolerances of issue 17. Measured (1.5 s case): peak +0.06 %, axial max +2.8 %, lateral
+    // means ≤ 0.2 %.
+    let (pa, pb) = (
+        f(&a["peak_outer_contact_load_max_n"]),
+        f(&b["peak_outer_contact_load_max_n"]),
+    );
+    assert!(rel(pa, pb) < 0.02, "peak roller load {pa} vs {pb} N");
+    let (xa, xb) = (axial_max(&a), axial_max(&b));
+    assert!(rel(xa, xb) < 0.05, "bearing axial max {xa} vs {xb} N");
+    for (wa, wb) in a["wheel_rail_forces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(b["wheel_rail_forces"].as_array().unwrap())
+    {
+        let (ma, mb) = (f(&wa["lateral_mean_n"]), f(&wb["lateral_mean_n"]));
+        assert!(
+            rel(ma, mb) < 0.05,
+            "{}: lateral mean {ma} vs {mb} N",
+            wa["wheel"]
+        );
+        // No saturated creep: the steady lateral force is the ~0.6 kN of the inclined normal
+        // force (model revision 2: up to 17.5 kN).
+        assert!(ma.abs() < 2e3, "{}: {ma} N", wa["wheel"]);
+    }
+    for s in [&a, &b] {
+        assert_eq!(
+            s["numerical_health"]["healthy"], true,
+            "{}",
+            s["numerical_health"]
+        );
+    }
+}
+
+#[test]
+fn the_explicit_creep_update_alternates_and_the_health_check_reports_it() {
+    use axlelife::dynamics::simulate::run;
+    let speed = 250.0 / 3.6;
+    let make = || {
+        CoupledModel::paper_on_smooth_track(
+            speed,
+            0.0,
+            |v| Box::new(WheelRailContactModel::for_vehicle(v).unwrap()),
+            Curve::STRAIGHT,
+        )
+        .unwrap()
+    };
+    let (mut m, v) = make();
+    let x0 = m.initial_guess(&v);
+    let x = static_equilibrium(&mut m, x0, 1e-3).unwrap();
+    let limits = step_limits(&mut m, &x, 0.25);
+    let n = m.dofs();
+    let mut shares = Vec::new();
+    for implicit in [true, false] {
+        let (mut m, _) = make();
+        m.implicit_creep = implicit;
+        // 0.1 s settling, 0.1 s checked: the alternation builds up within a few steps.
+        let (stats, _) = run(
+            &mut m,
+            x.clone(),
+            vec![0.0; n],
+            limits.dt,
+            0.2,
+            1000,
+            0.1,
+            &mut [],
+            |_| {},
+        )
+        .unwrap();
+        let h = stats.health;
+        assert_eq!(h.healthy, implicit, "implicit {implicit}: {h:?}");
+        shares.push(h.hf_energy_share);
+        if !implicit {
+            assert!(h.worst_channel.contains("lateral_force"), "{h:?}");
+        }
+    }
+    // Measured: 3e-3 (implicit; a few N of fluctuation) against > 0.5 (explicit).
+    assert!(shares[1] > 0.3 && shares[0] < 0.01, "{shares:?}");
+}
