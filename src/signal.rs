@@ -123,3 +123,57 @@ mod tests {
         assert!((lines[1].amplitude - 0.5).abs() < 0.01, "{lines:?}");
     }
 }
+
+/// RMS of the fluctuation of `x` (mean removed) in each frequency band [lo, hi) Hz, from the
+/// unwindowed periodogram: by Parseval the squares of all bands from 0 to the Nyquist frequency
+/// add up to the variance exactly (the Nyquist bin is counted in the last band that reaches it).
+pub fn band_rms(x: &[f64], rate_hz: f64, bands: &[(f64, f64)]) -> Vec<f64> {
+    let n = x.len();
+    if n < 4 {
+        return vec![0.0; bands.len()];
+    }
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let mut buf: Vec<Complex<f64>> = x.iter().map(|v| Complex::new(v - mean, 0.0)).collect();
+    FftPlanner::new().plan_fft_forward(n).process(&mut buf);
+    let nn = (n as f64) * (n as f64);
+    let nyquist = 0.5 * rate_hz;
+    bands
+        .iter()
+        .map(|&(lo, hi)| {
+            let mut p = 0.0;
+            for (k, c) in buf.iter().enumerate().take(n / 2 + 1).skip(1) {
+                let f = k as f64 * rate_hz / n as f64;
+                let last = n.is_multiple_of(2) && k == n / 2;
+                let inside = f >= lo && (f < hi || (last && hi >= nyquist));
+                if inside {
+                    // One-sided power: both ±k bins, except the unpaired Nyquist bin.
+                    p += if last { 1.0 } else { 2.0 } * c.norm_sqr() / nn;
+                }
+            }
+            p.sqrt()
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod band_tests {
+    use super::*;
+
+    #[test]
+    fn band_rms_splits_the_variance_of_two_sines() {
+        // 30 Hz amplitude 2 and 900 Hz amplitude 1 at 5 kHz, whole periods: RMS √2 and 1/√2 in
+        // their bands, nothing between; the bands' squares add to the variance (Parseval).
+        let rate = 5000.0;
+        let x: Vec<f64> = (0..5000)
+            .map(|i| {
+                let t = i as f64 / rate;
+                7.0 + 2.0 * (2.0 * std::f64::consts::PI * 30.0 * t).sin()
+                    + (2.0 * std::f64::consts::PI * 900.0 * t).cos()
+            })
+            .collect();
+        let b = band_rms(&x, rate, &[(0.0, 100.0), (100.0, 800.0), (800.0, 2500.0)]);
+        assert!((b[0] - 2f64.sqrt()).abs() < 1e-9, "{b:?}");
+        assert!(b[1] < 1e-9, "{b:?}");
+        assert!((b[2] - 0.5f64.sqrt()).abs() < 1e-9, "{b:?}");
+    }
+}

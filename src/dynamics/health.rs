@@ -152,14 +152,16 @@ impl HealthMonitor {
             }
             let n = c.n as f64;
             let mean = c.sum / n;
-            let var = (c.sum2 / n - mean * mean).max(0.0);
-            if !(var.sqrt() >= FLOOR_RMS) {
-                continue;
-            }
+            let raw = c.sum2 / n - mean * mean;
             let hf = c.hf2 / n;
-            let share = (hf / var).min(1.0);
-            // NaN counts as the worst (a broken channel must not read as healthy).
-            let share = if share.is_finite() { share } else { 1.0 };
+            // A non-finite channel counts as the worst (it must never read as healthy).
+            let share = if !(raw.is_finite() && hf.is_finite()) {
+                1.0
+            } else if raw.max(0.0).sqrt() < FLOOR_RMS {
+                continue;
+            } else {
+                (hf / raw).min(1.0)
+            };
             if worst.is_none_or(|w| share > w.1) {
                 worst = Some((i, share, hf.sqrt()));
             }

@@ -22,6 +22,8 @@ pub const SPECTRUM_ROLLER_CHANNEL: &str = "axlebox1_left_row1_roller0_outer_load
 /// The axle-box acceleration whose spectrum the summary reports (the paper's Fig. 4 sensor:
 /// lateral, on the leading axle box).
 pub const SPECTRUM_ACCELERATION_CHANNEL: &str = "axlebox1_left_box_lateral_acceleration_m_s2";
+/// The bearing force whose spectrum and band energies the summary reports.
+pub const SPECTRUM_RADIAL_FORCE_CHANNEL: &str = "axlebox1_left_radial_force_n";
 
 /// Relative margin by which a row's total roller load must exceed the other's to count as the
 /// more loaded one (1 %: above the roller-phase ripple of the sums, ~0.2 %).
@@ -96,7 +98,21 @@ pub struct SpectrumSummary {
     /// Strongest lines above 100 Hz (polygon passing lines), strongest first.
     pub high_frequency_lines: Vec<SpectrumLine>,
     pub resolution_hz: f64,
+    /// Where the fluctuation's energy sits: RMS (channel unit) below 100 Hz (car body, bogie,
+    /// P2 and track geometry), 100–800 Hz (the paper's track effect, polygon and wheelset
+    /// lines) and above 800 Hz up to the output's Nyquist frequency (contact resonances).
+    pub band_rms: Vec<BandRms>,
 }
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BandRms {
+    pub from_hz: f64,
+    pub to_hz: f64,
+    pub rms: f64,
+}
+
+/// The bands of [`SpectrumSummary::band_rms`], Hz (the last one ends at the Nyquist frequency).
+pub const ENERGY_BANDS_HZ: [f64; 3] = [0.0, 100.0, 800.0];
 
 #[derive(Debug, Clone, Serialize)]
 pub struct WheelForceSummary {
@@ -119,6 +135,8 @@ pub struct VehicleCaseResult {
     pub most_loaded_row: Vec<RowShare>,
     pub roller_load_spectrum: SpectrumSummary,
     pub axlebox_lateral_acceleration_spectrum: SpectrumSummary,
+    /// The resultant radial force of the leading axle box's bearing (axlebox1_left).
+    pub bearing_radial_force_spectrum: SpectrumSummary,
     pub wheel_forces: Vec<WheelForceSummary>,
     pub uncompensated_acceleration_m_s2: f64,
 }
@@ -190,6 +208,25 @@ fn spectrum(channel: &str, x: &[f64], rate: f64) -> SpectrumSummary {
             2.0 * res,
         )),
         resolution_hz: res,
+        band_rms: {
+            let bands: Vec<(f64, f64)> = (0..ENERGY_BANDS_HZ.len())
+                .map(|i| {
+                    (
+                        ENERGY_BANDS_HZ[i],
+                        ENERGY_BANDS_HZ.get(i + 1).copied().unwrap_or(nyquist),
+                    )
+                })
+                .collect();
+            crate::signal::band_rms(x, rate, &bands)
+                .into_iter()
+                .zip(&bands)
+                .map(|(rms, &(from_hz, to_hz))| BandRms {
+                    from_hz,
+                    to_hz,
+                    rms,
+                })
+                .collect()
+        },
     }
 }
 
@@ -336,9 +373,11 @@ pub fn run_vehicle_case(
     }
     let roller = index_of(&names, SPECTRUM_ROLLER_CHANNEL)?;
     let acc = index_of(&names, SPECTRUM_ACCELERATION_CHANNEL)?;
+    let radial = index_of(&names, SPECTRUM_RADIAL_FORCE_CHANNEL)?;
     let mut record = inp.record.clone();
     record.push(roller);
     record.push(acc);
+    record.push(radial);
     let mut stats = Statistics::new(names.len(), 0.0);
     let mut rec = Recorder::new(record);
     let mut alt = RowAlternation {
@@ -435,15 +474,20 @@ pub fn run_vehicle_case(
     let nrec = rec.data.len();
     let roller_load_spectrum = spectrum(
         SPECTRUM_ROLLER_CHANNEL,
-        &rec.data[nrec - 2],
+        &rec.data[nrec - 3],
         info.output_rate_hz,
     );
     let axlebox_lateral_acceleration_spectrum = spectrum(
         SPECTRUM_ACCELERATION_CHANNEL,
+        &rec.data[nrec - 2],
+        info.output_rate_hz,
+    );
+    let bearing_radial_force_spectrum = spectrum(
+        SPECTRUM_RADIAL_FORCE_CHANNEL,
         &rec.data[nrec - 1],
         info.output_rate_hz,
     );
-    // Drop the two spectrum channels unless they were asked for.
+    // Drop the spectrum channels unless they were asked for.
     rec.selected.truncate(inp.record.len());
     rec.data.truncate(inp.record.len());
     Ok(VehicleCaseResult {
@@ -455,6 +499,7 @@ pub fn run_vehicle_case(
         most_loaded_row: row_shares,
         roller_load_spectrum,
         axlebox_lateral_acceleration_spectrum,
+        bearing_radial_force_spectrum,
         wheel_forces,
         uncompensated_acceleration_m_s2: curve.uncompensated_acceleration(speed),
         info,
