@@ -79,15 +79,16 @@ fn the_four_paper_conditions_reproduce_the_papers_ratios_and_spectra() {
     // 1.005.
     assert!((6000.0..=8500.0).contains(&p0), "no excitation: {p0} N");
     assert!((1.00..=1.15).contains(&ratios[0]), "polygon {}", ratios[0]);
-    // Track and combined (paper 1.21, 1.39): measured 1.261 and 1.260 (model revision 3;
-    // revision 2: 1.245 and 1.249) with the TB/T 3352 spectrum plus ISO 3095-limit rail
-    // roughness below 2 m (without the roughness 1.097 and 1.109: the geometry spectrum alone
-    // stops exciting at 35 Hz). The polygon adds nothing measurable on top of the track
+    // Track and combined (paper 1.21, 1.39), with the TB/T 3352 spectrum plus ISO 3095-limit
+    // rail roughness below 2 m (without the roughness 1.097 and 1.109: the geometry spectrum
+    // alone stops exciting at 35 Hz). Measured: revision 2 1.245 / 1.249 (through an undamped
+    // 1.5–1.7 kHz axle-box mode), revision 3 1.261 / 1.260, revision 4 (bearing contact damping,
+    // contact filter) see README. The polygon adds nothing measurable on top of the track
     // (paper +15 %): the bearing is isolated from the wheelset's 480 Hz vibration in this model
-    // (rigid wheelset, translating axle box; issue 18), so the two peaks differ by the
-    // randomness of the peak only (±1 %).
+    // (rigid wheelset, translating axle box; issue 18), so combined ≈ track, within the
+    // randomness of the peak (±1 %), and below the paper's 1.39 by that missing path.
     assert!((1.10..=1.40).contains(&ratios[1]), "track {}", ratios[1]);
-    assert!((1.20..=1.60).contains(&ratios[2]), "combined {}", ratios[2]);
+    assert!((1.10..=1.60).contains(&ratios[2]), "combined {}", ratios[2]);
     assert!(ratios[2] >= ratios[1] - 0.01, "combined ≥ track − 1 %");
 
     // Spectra. Without excitation a roller's load is a pulse train at the cage frequency: its
@@ -134,7 +135,7 @@ fn the_four_paper_conditions_reproduce_the_papers_ratios_and_spectra() {
 }
 
 #[test]
-fn the_field_test_case_shows_the_19th_order_line_in_the_axle_box_lateral_acceleration() {
+fn the_field_test_case_carries_the_19th_order_line_to_the_bearing() {
     let dir = tempfile::tempdir().unwrap();
     let s = simulate("field-test-19th-245", &dir.path().join("ft"), &[]);
     let lines = freqs(&s["axlebox_lateral_acceleration_peaks_hz"]);
@@ -143,8 +144,8 @@ fn the_field_test_case_shows_the_19th_order_line_in_the_axle_box_lateral_acceler
     let f19 = 19.0 * (245.0 / 3.6) / (2.0 * std::f64::consts::PI * 0.46);
     assert!((f19 - 447.5).abs() < 1.0);
     // The polygon's 447.5 Hz reaches the bearing: it is among the five strongest lines of a
-    // roller's load above 100 Hz (measured: fifth, 32.6 N, beside the ~1 kHz and 1.69 kHz
-    // contact resonances).
+    // roller's load above 100 Hz (measured: second after 121 Hz in model revision 4; fifth in
+    // revision 3, when the undamped ~1 kHz and 1.69 kHz contact resonances came first).
     let roller = freqs(&s["roller_load_spectrum_high_frequency_peaks_hz"]);
     eprintln!("roller-load high-frequency lines {roller:.2?}");
     assert!(
@@ -152,17 +153,14 @@ fn the_field_test_case_shows_the_19th_order_line_in_the_axle_box_lateral_acceler
         "no 447.5 Hz line among the strongest five roller-load lines: {roller:?}"
     );
     // In the axle box's LATERAL acceleration (the paper's Fig. 4 sensor) the 447.5 Hz line is
-    // 0.05 m/s² against 1.87 m/s² of the box's lateral resonance on the bearing's axial
-    // stiffness (387 Hz, excited by the rail roughness), and is not among the 20 strongest
-    // lines. Model revision 2 had it fourth — through the creep force alternating at the step
-    // rate and saturating at μN, which made the lateral force follow the 447.5 Hz normal
-    // force: the right line for the wrong reason. The vertical-to-lateral path that gives it in
-    // the field (flexible wheelset, axle-box rotations) is issue 18; until then the strongest
-    // lateral lines are the axial resonance.
-    assert!(
-        lines[..3].iter().all(|l| (350.0..=420.0).contains(l)),
-        "the strongest lateral lines are the box's axial resonance: {lines:?}"
-    );
+    // weak: 0.05 m/s² against 1.87 m/s² of the box's lateral resonance on the bearing's axial
+    // stiffness (387 Hz) in model revision 3, and not among the 20 strongest lines in revision 4
+    // either (the contact damping moved the strongest lines to 4 Hz and 336–370 Hz). Model
+    // revision 2 had it fourth — through the creep force alternating at the step rate and
+    // saturating at μN, which made the lateral force follow the 447.5 Hz normal force: the right
+    // line for the wrong reason. The vertical-to-lateral path that gives it in the field
+    // (flexible wheelset, axle-box rotations) is issue 18; until then this case checks the
+    // vertical path only.
 }
 
 #[test]

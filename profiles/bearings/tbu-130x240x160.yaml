@@ -32,6 +32,11 @@ roller_mass_kg: 0.225
 # DEFAULT: the rows' cages are independent; 0 aligns roller j of row 1 with roller j of row 2, as
 # the paper's position numbering (Fig. 7) does for both rows.
 row_phase_deg: 0
+# DEFAULT: stiffness-proportional damping of every roller contact (lubricant film, contact
+# hysteresis), c = β·dQ/dδ per loaded roller. Krämer, Dynamics of Rotors and Foundations
+# (Springer 1993): β = (0.25–2.5)·10⁻⁵ s for rolling bearings; 1·10⁻⁵ s gives the axle box's
+# vertical mode on the bearing (~1.5 kHz) a damping ratio of about 5 %.
+contact_damping_s: 1.0e-5
 material:
   # Through-hardened bearing steel (GCr15 / 100Cr6).
   youngs_modulus_gpa: 208

@@ -403,6 +403,26 @@ impl BearingModel {
         with_stiffness: bool,
         out: &mut BearingEvaluation,
     ) {
+        self.evaluate_damped(d, None, cage_angle, op, with_stiffness, out)
+    }
+
+    /// [`BearingModel::evaluate`] with the inner ring moving at `d_dot` (m/s, same frame) relative
+    /// to the outer ring: every roller loaded between the rings adds the contact damping force
+    /// β k_j δ̇_j along its cup normal (k_j = dQ_e/dδ, β = [`BearingGeometry::contact_damping`],
+    /// δ̇_j the approach rate), clipped so that a contact never pulls (Q_e ≥ 0); the cone and
+    /// rib loads follow from the roller's balance with the damped Q_e. `None`: no damping (the
+    /// quasi-static solver). Summed over the rollers this is β K_t ḋ for the rollers in contact:
+    /// stiffness-proportional damping of the bearing as a whole.
+    pub fn evaluate_damped(
+        &self,
+        d: &RingDisplacement,
+        d_dot: Option<&RingDisplacement>,
+        cage_angle: [f64; 2],
+        op: &Operating,
+        with_stiffness: bool,
+        out: &mut BearingEvaluation,
+    ) {
+        let beta = self.geometry.contact_damping;
         let fc = self.geometry.centrifugal_force(op.cage_angular_speed);
         let weight = if op.gravity {
             self.geometry.roller_mass * G
@@ -415,6 +435,7 @@ impl BearingModel {
             let (sc, cc) = cage_angle[row].sin_cos();
             let s_ax = ROW_AXIAL_SIGN[row];
             let axial_part = s_ax * d.axial * self.sin_e - self.normal_clearance;
+            let axial_rate = d_dot.map_or(0.0, |v| s_ax * v.axial * self.sin_e);
             let rollers = &mut out.rollers[row];
             let angles = &mut out.angles[row];
             let warm = &mut out.warm[row];
@@ -425,7 +446,21 @@ impl BearingModel {
                 let sphi = sc * bc + cc * bs;
                 let delta = (d.vertical * cphi + d.horizontal * sphi) * self.cos_e + axial_part;
                 let f_rad = fc - weight * cphi;
-                let r = self.law.loads_warm(delta, f_rad, &mut warm[j]);
+                let mut r = self.law.loads_warm(delta, f_rad, &mut warm[j]);
+                if let Some(v) = d_dot {
+                    if r.stiffness > 0.0 && beta > 0.0 {
+                        let rate =
+                            (v.vertical * cphi + v.horizontal * sphi) * self.cos_e + axial_rate;
+                        let qe = (r.outer + beta * r.stiffness * rate).max(0.0);
+                        let qi = (self.law.a * qe - self.law.b * f_rad).max(0.0);
+                        r = RollerLoad {
+                            outer: qe,
+                            inner: qi,
+                            flange: self.law.flange(qe, qi),
+                            stiffness: r.stiffness,
+                        };
+                    }
+                }
                 // Force on the inner ring: −Q_e g + F_rad e_r.
                 let g = [sphi * self.cos_e, cphi * self.cos_e, s_ax * self.sin_e];
                 f[0] += -r.outer * g[0] + f_rad * sphi;

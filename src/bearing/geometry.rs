@@ -32,6 +32,8 @@ pub struct BearingGeometry {
     pub roller_mass: f64,
     /// Row 2 angular offset, rad.
     pub row_phase: f64,
+    /// Stiffness-proportional contact damping β, s (c = β dQ/dδ per loaded roller).
+    pub contact_damping: f64,
     pub youngs_modulus: f64,
     pub poisson_ratio: f64,
     /// Catalogue ratings (whole bearing), N, when given.
@@ -56,6 +58,7 @@ impl BearingGeometry {
             radial_clearance: s.radial_clearance_um * 1e-6,
             roller_mass: s.roller_mass_kg,
             row_phase: s.row_phase_deg * deg,
+            contact_damping: s.contact_damping_s,
             youngs_modulus: s.material.youngs_modulus_gpa * 1e9,
             poisson_ratio: s.material.poisson_ratio,
             catalogue_c: s

@@ -42,6 +42,12 @@ pub struct BearingSpec {
     /// Angular offset of row 2's rollers relative to row 1's, deg (0: rows aligned).
     #[serde(default)]
     pub row_phase_deg: f64,
+    /// Stiffness-proportional damping of every roller contact, s: c = β·dQ/dδ per loaded roller
+    /// (lubricant film and contact hysteresis). Krämer (Dynamics of Rotors and Foundations,
+    /// 1993) gives β = (0.25–2.5)·10⁻⁵ s for rolling bearings; the default 1·10⁻⁵ s gives the
+    /// axle box's vertical mode on the bearing (~1.5 kHz) a damping ratio βω/2 ≈ 0.05.
+    #[serde(default = "default_contact_damping_s")]
+    pub contact_damping_s: f64,
     /// Roller and ring material.
     pub material: MaterialSpec,
     /// Catalogue load ratings; when given they replace the values computed from the geometry.
@@ -67,6 +73,13 @@ pub struct CatalogueSpec {
     /// Basic static radial load rating C_0r of the whole bearing, kN.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub static_load_rating_kn: Option<f64>,
+}
+
+/// See [`BearingSpec::contact_damping_s`].
+pub const DEFAULT_CONTACT_DAMPING_S: f64 = 1e-5;
+
+fn default_contact_damping_s() -> f64 {
+    DEFAULT_CONTACT_DAMPING_S
 }
 
 impl Validate for BearingSpec {
@@ -154,6 +167,8 @@ impl Validate for BearingSpec {
         v.range("radial_clearance_um", self.radial_clearance_um, 0.0, 1000.0);
         v.positive("roller_mass_kg", self.roller_mass_kg);
         v.range("row_phase_deg", self.row_phase_deg, -360.0, 360.0);
+        // Up to 10× Krämer's upper value; beyond, the contact would be overdamped at 1 kHz.
+        v.range("contact_damping_s", self.contact_damping_s, 0.0, 2.5e-4);
         v.item("material", &self.material);
         if let Some(c) = &self.catalogue {
             v.nested("catalogue", |v| {

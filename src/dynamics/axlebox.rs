@@ -38,6 +38,7 @@ pub fn to_vehicle(side: usize, f: [f64; 3]) -> [f64; 3] {
 /// Evaluate one axle-box bearing: `d` is the journal displacement minus the box displacement
 /// (vehicle frame, m), `cage_angle` the unsigned cage angle ω_c t (rad). Returns the force on the
 /// journal (vehicle frame, N); the box receives the opposite. Roller loads stay in `out`.
+/// Static (no contact damping): see [`journal_force_damped`] for the running bearing.
 #[inline]
 pub fn journal_force(
     model: &BearingModel,
@@ -47,9 +48,25 @@ pub fn journal_force(
     op: &Operating,
     out: &mut BearingEvaluation,
 ) -> [f64; 3] {
+    journal_force_damped(model, side, d, None, cage_angle, op, out)
+}
+
+/// [`journal_force`] with the journal-minus-box velocity `d_dot` (vehicle frame, m/s), which
+/// adds the rollers' contact damping ([`BearingModel::evaluate_damped`]).
+#[inline]
+pub fn journal_force_damped(
+    model: &BearingModel,
+    side: usize,
+    d: [f64; 3],
+    d_dot: Option<[f64; 3]>,
+    cage_angle: f64,
+    op: &Operating,
+    out: &mut BearingEvaluation,
+) -> [f64; 3] {
     // The row phase of row 2 is built into the model's base angles.
     let c = CAGE_SIGN[side] * cage_angle;
-    model.evaluate(&to_bearing(side, d), [c, c], op, false, out);
+    let v = d_dot.map(|v| to_bearing(side, v));
+    model.evaluate_damped(&to_bearing(side, d), v.as_ref(), [c, c], op, false, out);
     to_vehicle(side, out.force_on_inner)
 }
 

@@ -10,7 +10,7 @@
 //! State layout: vehicle DOFs first, then per bogie window and rail the vertical rail DOFs, then
 //! per bogie window and rail the lateral/torsional rail DOFs.
 
-use super::axlebox::journal_force;
+use super::axlebox::journal_force_damped;
 use super::bodies::{apply, gather, point_motion};
 use super::contact::hertz_force;
 use super::excitation_input::{RailProfile, WheelProfile};
@@ -474,11 +474,24 @@ impl Dynamics for CoupledModel {
                 for (s, &side) in SIDE_SIGN.iter().enumerate() {
                     let bx = &self.layout.mb.bodies[self.layout.idx.boxes[i][j][s]];
                     let qb = gather(bx, x);
+                    let vb = gather(bx, v);
                     let rj = [0.0, side * geo.dj, 0.0];
                     let uj = point_motion(&qw, &rj);
                     let d = [uj[0] - qb[0], uj[1] - qb[1], uj[2] - qb[2]];
+                    // Small rotations: the journal's velocity is the same linear map of the
+                    // wheelset's velocities.
+                    let ujd = point_motion(&vw, &rj);
+                    let d_dot = [ujd[0] - vb[0], ujd[1] - vb[1], ujd[2] - vb[2]];
                     let k = Self::bearing_index(i, j, s);
-                    let fj = journal_force(&self.bearing, s, d, cage, &op, &mut self.bearings[k]);
+                    let fj = journal_force_damped(
+                        &self.bearing,
+                        s,
+                        d,
+                        Some(d_dot),
+                        cage,
+                        &op,
+                        &mut self.bearings[k],
+                    );
                     // O(1) guard: a non-finite or absurd force; the first fault is kept.
                     let sum = fj[0].abs() + fj[1].abs() + fj[2].abs();
                     if self.bearing_fault.is_none() && (sum.is_nan() || sum > BEARING_FORCE_LIMIT_N)

@@ -259,6 +259,7 @@ pub(crate) fn rail_roughness(
     geometry: Option<&Spectrum>,
     length_m: f64,
     seed: u64,
+    contact_half_length_m: f64,
 ) -> Result<crate::excitation::profile::RailIrregularity, Error> {
     use crate::excitation::spectra::Component;
     let bridge = geometry.and_then(|geometry| {
@@ -271,8 +272,12 @@ pub(crate) fn rail_roughness(
             (lam, s * per_rail)
         })
     });
-    let r =
-        crate::excitation::roughness::rail_roughness(spec.offset_db, spec.min_wavelength_m, bridge);
+    let r = crate::excitation::roughness::rail_roughness(
+        spec.offset_db,
+        spec.min_wavelength_m,
+        bridge,
+        Some(contact_half_length_m),
+    );
     let grid = synthesise(
         &r,
         length_m,
@@ -280,6 +285,20 @@ pub(crate) fn rail_roughness(
         seed ^ 0x5EED_0F2A_11AA_u64,
     )?;
     Ok(grid.to_rail_irregularity())
+}
+
+/// Semi-length of the wheel–rail contact patch in the rolling direction at the static wheel
+/// load (the vehicle's whole mass with `payload_kg` over eight wheels), m: the patch length of
+/// the roughness contact filter.
+pub(crate) fn contact_half_length_m(vehicle: &VehicleSpec, payload_kg: f64) -> Result<f64, Error> {
+    let m = vehicle.car_body.mass_kg
+        + payload_kg
+        + 2.0 * vehicle.bogie_frame.mass_kg
+        + 4.0 * vehicle.wheelset.mass_kg
+        + 8.0 * vehicle.axle_box.mass_kg;
+    let load = m * crate::bearing::geometry::G / 8.0;
+    let contact = crate::dynamics::creep::WheelRailContactModel::for_vehicle(vehicle)?;
+    Ok(contact.semi_axes(load).0)
 }
 
 /// Run a `model: vehicle` case.
@@ -318,6 +337,7 @@ pub fn run_vehicle_case(
                 Some(sp),
                 (case.start_m.abs() + speed * inp.duration_s + 100.0).max(500.0),
                 inp.seed,
+                contact_half_length_m(inp.vehicle, case.payload_kg)?,
             )?),
             None => None,
         },
@@ -504,4 +524,26 @@ pub fn run_vehicle_case(
         uncompensated_acceleration_m_s2: curve.uncompensated_acceleration(speed),
         info,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_paper_vehicles_contact_patch_sets_the_roughness_filter() {
+        // Hertz at the static wheel load (≈ 55 kN empty): a ≈ 6–7 mm in the rolling direction
+        // for a 0.46 m wheel on a CHN60 head (the usual 12–14 mm patch length of a high-speed
+        // wheel); with 10 t of payload the patch grows as N^(1/3).
+        let v = crate::config::load::<crate::config::VehicleSpec>("vehicle", "crh-paper")
+            .unwrap()
+            .value;
+        let a0 = super::contact_half_length_m(&v, 0.0).unwrap();
+        let a1 = super::contact_half_length_m(&v, 10_000.0).unwrap();
+        eprintln!(
+            "contact semi-length: {:.3} mm empty, {:.3} mm with 10 t",
+            a0 * 1e3,
+            a1 * 1e3
+        );
+        assert!((5e-3..8e-3).contains(&a0), "{a0}");
+        assert!(a1 > a0 && a1 < a0 * 1.1, "{a1}");
+    }
 }

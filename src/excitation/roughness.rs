@@ -56,15 +56,51 @@ pub fn band_psd(lambda_m: f64, level_db: f64) -> f64 {
     r_mm * r_mm / (f * third_octave_relative_width())
 }
 
+/// Bessel function J1(x), by its power series Σ (−1)^m (x/2)^(2m+1) / (m! (m+1)!) (terms until
+/// below 1e-17 of the sum; for |x| ≤ 20 the cancellation costs at most ~7 of the 16 digits).
+pub fn bessel_j1(x: f64) -> f64 {
+    let h = 0.5 * x;
+    let mut term = h;
+    let mut sum = h;
+    let h2 = h * h;
+    for m in 1..200 {
+        term *= -h2 / (m as f64 * (m + 1) as f64);
+        sum += term;
+        if term.abs() < 1e-17 * sum.abs().max(1e-300) {
+            break;
+        }
+    }
+    sum
+}
+
+/// Contact filter of the wheel–rail contact patch on a roughness of wavenumber k (rad/m): the
+/// roughness averaged over the patch with the Hertzian (elliptic) pressure distribution of
+/// semi-length `a` in the rolling direction, H(ka) = 2 J1(ka)/(ka) (the one-dimensional
+/// "averaging" contact filter of rolling-noise models, e.g. Thompson, *Railway Noise and
+/// Vibration*, 2009, §5.5; Ford & Thompson, JSV 293, 2006). It is real, 1 at long wavelengths,
+/// −0.9 dB at λ = 6.7 a and 0 at ka = 3.832. **Simplification:** lateral incoherence of the
+/// roughness across the patch (Remington's 2-D filter, stronger for λ < 2a) is not modelled.
+pub fn contact_filter(k_a: f64) -> f64 {
+    if k_a.abs() < 1e-4 {
+        1.0 - k_a * k_a / 8.0
+    } else {
+        2.0 * bessel_j1(k_a) / k_a
+    }
+}
+
 /// The rail-roughness "spectrum" as a four-component [`Spectrum`] (vertical and cross level;
 /// alignment and gauge zero), for wavelengths from `min_wavelength_m` to the bridge point.
 ///
 /// `bridge` = (wavelength m, per-rail PSD mm²/(1/m)) of the geometry spectrum where it ends
-/// (2 m for TB/T 3352); `None` starts at the longest ISO band.
+/// (2 m for TB/T 3352); `None` starts at the longest ISO band. `contact_half_length_m`: the
+/// semi-length of the wheel–rail contact patch in the rolling direction; when given, the PSD is
+/// multiplied by the contact filter |H(2π f a)|² ([`contact_filter`]) on a grid of 24 points
+/// per octave (log–log between the band centres, as without the filter).
 pub fn rail_roughness(
     offset_db: f64,
     min_wavelength_m: f64,
     bridge: Option<(f64, f64)>,
+    contact_half_length_m: Option<f64>,
 ) -> Spectrum {
     let mut pts: Vec<(f64, f64)> = ISO3095_LIMIT
         .iter()
@@ -84,13 +120,42 @@ pub fn rail_roughness(
             pts.insert(0, (f_lo / half, s_lo));
         }
     }
+    if let Some(a) = contact_half_length_m {
+        // Resample on a log grid (24 per octave) with the original table's log–log
+        // interpolation, then apply |H|².
+        let (f0, f1) = (pts[0].0, pts[pts.len() - 1].0);
+        let n = ((f1 / f0).log2() * 24.0).ceil().max(1.0) as usize;
+        let interp = |f: f64| -> f64 {
+            let i = pts
+                .windows(2)
+                .position(|w| f <= w[1].0)
+                .unwrap_or(pts.len() - 2);
+            let (a0, b0) = pts[i];
+            let (a1, b1) = pts[i + 1];
+            let t = (f / a0).ln() / (a1 / a0).ln();
+            (b0.ln() + t * (b1 / b0).ln()).exp()
+        };
+        pts = (0..=n)
+            .map(|i| {
+                let f = f0 * (f1 / f0).powf(i as f64 / n as f64);
+                let h = contact_filter(2.0 * std::f64::consts::PI * f * a);
+                // Keep the table positive for its log–log interpolation (a zero of H lies
+                // beyond the shortest synthesised wavelength for every realistic patch).
+                (f, (interp(f) * h * h).max(1e-300))
+            })
+            .collect();
+    }
     let f: Vec<f64> = pts.iter().map(|p| p.0).collect();
     let per_rail: Vec<f64> = pts.iter().map(|p| p.1).collect();
     let longest = 1.0 / f[0];
     let shortest = 1.0 / f[f.len() - 1];
     debug_assert!(f.windows(2).all(|w| w[0] < w[1]));
+    let filter = match contact_half_length_m {
+        Some(a) => format!(", contact filter 2J1(ka)/ka with a = {:.2} mm", a * 1e3),
+        None => String::new(),
+    };
     let note = format!(
-        "ISO 3095:2013 Fig. 2 rail roughness limit {offset_db:+} dB, independent rails, {shortest}–{longest} m"
+        "ISO 3095:2013 Fig. 2 rail roughness limit {offset_db:+} dB, independent rails, {shortest}–{longest} m{filter}"
     );
     let table = |k: f64| Model::Table {
         f: f.clone(),
@@ -124,12 +189,53 @@ mod tests {
     use crate::excitation::synthesis::synthesise;
 
     #[test]
+    fn bessel_j1_and_the_contact_filter_match_reference_values() {
+        // J1 (Abramowitz & Stegun Table 9.1): J1(1) = 0.4400505857, J1(2) = 0.5767248078,
+        // J1(5) = −0.3275791376; first zero j1,1 = 3.8317059702.
+        for (x, j) in [
+            (1.0, 0.4400505857),
+            (2.0, 0.5767248078),
+            (5.0, -0.3275791376),
+        ] {
+            assert!((bessel_j1(x) - j).abs() < 1e-9, "J1({x})");
+        }
+        assert!(bessel_j1(3.8317059702).abs() < 1e-9);
+        assert!((contact_filter(1e-6) - 1.0).abs() < 1e-12);
+        assert!((contact_filter(1.0) - 2.0 * 0.4400505857).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_filtered_roughness_is_attenuated_as_the_contact_filter_says() {
+        // Issue 18: at 40, 80 and 160 mm the filtered PSD over the unfiltered one is |H|² within
+        // 0.5 dB (on the resampled grid it is exact up to the log–log interpolation between
+        // band centres, ~0.05 dB). a = 6.5 mm (the paper's car: 5.9 mm empty, 6.3 mm with 10 t).
+        let a = 6.5e-3;
+        let plain = rail_roughness(0.0, 0.04, Some((2.0, 1.0)), None);
+        let filt = rail_roughness(0.0, 0.04, Some((2.0, 1.0)), Some(a));
+        for lambda in [0.04, 0.08, 0.16] {
+            let f = 1.0 / lambda;
+            let psd = |s: &Spectrum| s.component(Component::Vertical).model.psd(f);
+            let got_db = 10.0 * (psd(&filt) / psd(&plain)).log10();
+            let h = contact_filter(2.0 * std::f64::consts::PI * f * a);
+            let want_db = 20.0 * h.abs().log10();
+            assert!(
+                (got_db - want_db).abs() < 0.5,
+                "λ {lambda} m: {got_db:.3} dB vs {want_db:.3} dB"
+            );
+            assert!(got_db < 0.0);
+        }
+        // At 40 mm with a = 6.5 mm: ka = 1.02, |H|² = −1.1 dB; at 160 mm −0.07 dB.
+        let h40 = 20.0 * contact_filter(2.0 * std::f64::consts::PI / 0.04 * a).log10();
+        assert!((-1.3..-0.9).contains(&h40), "{h40}");
+    }
+
+    #[test]
     fn a_synthesised_rail_has_the_band_levels_it_was_made_from() {
         // Per rail: the RMS over the ISO bands from 0.4 m to 0.04 m equals the energetic sum of
         // the band levels (the log–log interpolation between band centres integrates to the
         // band values within a few per cent, plus the sample's statistical scatter; 5 % on the
         // RMS).
-        let s = rail_roughness(0.0, 0.04, None);
+        let s = rail_roughness(0.0, 0.04, None, None);
         let g = synthesise(&s, 400.0, 0.01, 11).unwrap();
         let v = g.component(Component::Vertical);
         let c = g.component(Component::CrossLevel);

@@ -574,6 +574,7 @@ fn build_rail(
                 geometry.as_ref(),
                 len + start_m,
                 c.seed,
+                crate::dynamics::vehicle_case::contact_half_length_m(&c.vehicle, c.payload_kg)?,
             )?),
             None => None,
         },

@@ -30,8 +30,9 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// normal wheel–rail forces (contact loss); 3 = the lateral creep force is integrated linearly
 /// implicitly (stable at the automatic step; revision 2 alternated at the step rate), the step
 /// limit includes explicit damping, condition results carry their numerical health, Newton's
-/// static solve stops when it stalls.
-pub const MODEL_REVISION: u32 = 3;
+/// static solve stops when it stalls; 4 = stiffness-proportional contact damping of the bearing's
+/// rollers (bearing file `contact_damping_s`, default 1e-5 s).
+pub const MODEL_REVISION: u32 = 4;
 
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {
