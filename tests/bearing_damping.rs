@@ -46,8 +46,8 @@ impl Dynamics for BoxOnBearing {
             &mut self.ev,
         );
         // The rollers push the journal with force_on_inner and the box with the opposite.
-        for k in 0..3 {
-            f[k] = -self.ev.force_on_inner[k];
+        for (fk, fi) in f.iter_mut().zip(&self.ev.force_on_inner) {
+            *fk = -fi;
         }
         f[1] -= self.load;
     }
