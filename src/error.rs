@@ -49,9 +49,42 @@ impl InputError {
         self.field = Some(field.into());
         self
     }
+    /// The offending value as shown in the message: a number printed with hundreds of digits
+    /// (1e308 through `Display`) is shown compactly, "-0" as "0", and a long value is cut (the
+    /// full length is said).
     pub fn value(mut self, value: impl fmt::Display) -> Self {
-        self.value = Some(value.to_string());
+        self.value = Some(shown_value(&value.to_string()));
         self
+    }
+}
+
+/// Longest value shown in a message, characters.
+pub const MAX_SHOWN_VALUE_CHARS: usize = 80;
+
+/// A value as shown in messages (see [`InputError::value`]).
+pub fn shown_value(s: &str) -> String {
+    if s.len() > 24 && s.len() < 400 {
+        if let Ok(x) = s.parse::<f64>() {
+            return num(x);
+        }
+    }
+    if s == "-0" {
+        return "0".into();
+    }
+    crate::table::truncate(s, MAX_SHOWN_VALUE_CHARS)
+}
+
+/// A number for people: at most 17 significant digits, exponent notation outside
+/// [1e-4, 1e15), no "-0". Finite values round-trip.
+pub fn num(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let a = x.abs();
+    if !x.is_finite() || (1e-4..1e15).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }
 
@@ -158,6 +191,19 @@ mod tests {
             e.to_string(),
             "b.yaml:3:7: `rollers_per_row` = -2: must be > 0"
         );
+    }
+
+    #[test]
+    fn values_are_compact_and_cut() {
+        let e = InputError::new("x").value(1e308);
+        assert_eq!(e.value.as_deref(), Some("1e308"));
+        assert_eq!(InputError::new("x").value(-0.0).value.as_deref(), Some("0"));
+        let long = "7".repeat(10_000_000);
+        let v = InputError::new("x").value(&long).value.unwrap();
+        assert!(v.len() < 200 && v.contains("10000000 characters"), "{v}");
+        assert_eq!(num(-1e-300), "-1e-300");
+        assert_eq!(num(2.5), "2.5");
+        assert_eq!(num(-0.0), "0");
     }
 
     #[test]

@@ -35,6 +35,7 @@ pub const TARGETS: &[Target] = &[
     ("measured_profile_csv", measured_profile_csv),
     ("spectrum_csv", spectrum_csv),
     ("life_spectrum_csv", life_spectrum_csv),
+    ("numeric_csv_extremes", numeric_csv_extremes),
 ];
 
 /// Name a fuzzed file is reported under.
@@ -247,6 +248,82 @@ pub fn life_spectrum_csv(data: &[u8]) {
     with_csv_file(data, |path| {
         let _ = crate::cli::life::read_spectrum(path);
     });
+}
+
+/// The numeric CSV reader and the counting behind `rainflow`/`exceedance` with extreme and
+/// non-finite cells: the bytes choose every cell from spellings of NaN, infinities, overflowing
+/// exponents, ±1.8e308, subnormals and −0, two columns per row. Invariants (a panic is a bug):
+/// a table that reads holds only finite numbers; a series it accepts has finite cycle ranges;
+/// `--bins` and `--bin-width` axes that are accepted are finite and put no cycle outside.
+pub fn numeric_csv_extremes(data: &[u8]) {
+    use crate::fatigue::{count_cycles, Exceedance, Method, ResiduePolicy};
+    const CELLS: [&str; 16] = [
+        "0",
+        "-0",
+        "1.5",
+        "-2e3",
+        "1e308",
+        "-1e308",
+        "1.7976931348623157e308",
+        "1e309",
+        "-1e400",
+        "inf",
+        "-inf",
+        "NaN",
+        "nan",
+        "1e-320",
+        "4.9e-324",
+        "+infinity",
+    ];
+    let mut text = String::from("t,load_n\n");
+    for b in data.iter().take(4096) {
+        text.push_str(CELLS[(b & 15) as usize]);
+        text.push(',');
+        text.push_str(CELLS[(b >> 4) as usize]);
+        text.push('\n');
+    }
+    let Ok(t) = crate::table::parse_numeric_csv(&text, Path::new("fuzz.csv")) else {
+        return;
+    };
+    assert!(
+        t.columns.iter().flatten().all(|v| v.is_finite()),
+        "a table that reads holds a non-finite number"
+    );
+    let x = &t.columns[1];
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    if crate::cli::rainflow::check_span(lo, hi, &t, "load_n").is_err() {
+        return;
+    }
+    let counted = count_cycles(x, Method::Astm, ResiduePolicy::Half);
+    assert!(
+        counted.sink.0.iter().all(|c| c.range().is_finite() && c.mean().is_finite()),
+        "an accepted series gave a non-finite cycle"
+    );
+    let ex = Exceedance::from_cycles(&counted.sink.0);
+    assert!(ex.ranges.iter().chain(&ex.counts).all(|v| v.is_finite()));
+    let span = hi - lo;
+    for (w, n) in [
+        (None, Some(10)),
+        (Some(span / 7.0), None),
+        (Some(span * 1e-9), None),
+        (Some(f64::MIN_POSITIVE), None),
+    ] {
+        if w.is_some_and(|w| !(w > 0.0)) {
+            continue;
+        }
+        if let Ok(Some((ra, ma))) = crate::cli::rainflow::binning_axes(lo, hi, w, n) {
+            assert!(ra.width.is_finite() && ma.width.is_finite() && ma.lo.is_finite());
+            let mut m = crate::fatigue::RangeMeanMatrix::new(ra, ma);
+            for c in &counted.sink.0 {
+                crate::fatigue::rainflow::CycleSink::cycle(&mut m, c.from, c.to, c.count);
+            }
+            assert_eq!(m.0.outside, 0.0, "accepted axes put a cycle outside");
+        }
+    }
 }
 
 /// A small but complete report (all eight bearings, two rows each) that rule files found by

@@ -10,6 +10,7 @@ pub mod excitation;
 pub mod fatigue;
 #[doc(hidden)]
 pub mod fuzzing;
+pub mod input;
 pub mod life;
 pub mod plan;
 pub mod report;

@@ -31,6 +31,114 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
     })
 }
 
+/// Check before any work that `dir` can take output: it is a directory or can be created as
+/// one, and a file can be created in it. `flag` names the option in the message (`--out`).
+pub fn check_output_dir(dir: &Path, flag: &str) -> crate::Result<()> {
+    let err = |why: String| -> Error {
+        crate::InputError::new(why)
+            .field(flag)
+            .value(dir.display())
+            .into()
+    };
+    if let Ok(m) = std::fs::metadata(dir) {
+        if !m.is_dir() {
+            return Err(err(
+                "exists and is not a directory; give a directory for the output files".into(),
+            ));
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| err(format!("cannot create the directory: {e}")))?;
+    let probe = dir.join(temp_name("probe"));
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(|e| err(format!("cannot write into the directory: {e}")))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Prefix of the temporary folder of [`write_folder`].
+const FOLDER_TEMP: &str = ".axlelife-out";
+
+/// Write a set of files into `dir` as a unit: `write` puts them into a temporary folder inside
+/// `dir` (same file system); only when every file is complete are they moved to their final
+/// names (each move a rename, so no disk space is needed then). A failure while writing (a
+/// full disk, say) leaves the files of an earlier run in `dir` untouched. Temporary folders and
+/// files of killed writes are removed first (see [`is_abandoned`]).
+pub fn write_folder(
+    dir: &Path,
+    write: impl FnOnce(&Path) -> crate::Result<()>,
+) -> crate::Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    remove_abandoned(dir);
+    let tmp = dir.join(temp_name(FOLDER_TEMP));
+    std::fs::create_dir(&tmp).map_err(|e| Error::io(&tmp, e))?;
+    let moved = write(&tmp).and_then(|()| {
+        let mut names: Vec<std::ffi::OsString> = std::fs::read_dir(&tmp)
+            .map_err(|e| Error::io(&tmp, e))?
+            .filter_map(|e| e.ok().map(|e| e.file_name()))
+            .collect();
+        names.sort();
+        for n in names {
+            let to = dir.join(&n);
+            if to.is_dir() {
+                // A sub-folder (e.g. tables/) replaces the old one as a whole.
+                std::fs::remove_dir_all(&to).map_err(|e| Error::io(&to, e))?;
+            }
+            std::fs::rename(tmp.join(&n), &to).map_err(|e| Error::io(&to, e))?;
+        }
+        Ok(())
+    });
+    let _ = std::fs::remove_dir_all(&tmp);
+    moved
+}
+
+/// Whether a temporary name (`.<name>.tmp.<host>.<pid>.…`) belongs to a killed writer: its
+/// process no longer runs on this host, or (written elsewhere) it is older than
+/// [`crate::route::cache::STALE_TEMP_AGE`].
+pub fn is_abandoned(name: &str, modified: Option<std::time::SystemTime>) -> bool {
+    let Some(i) = name.find(".tmp.") else {
+        return false;
+    };
+    if !name.starts_with('.') {
+        return false;
+    }
+    let mut parts = name[i + 5..].split('.');
+    let (host, pid) = (parts.next(), parts.next().and_then(|p| p.parse::<u32>().ok()));
+    if let (Some(h), Some(pid)) = (host, pid) {
+        if h == host_tag() && Path::new("/proc/self").exists() {
+            return pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists();
+        }
+    }
+    modified
+        .and_then(|t| std::time::SystemTime::now().duration_since(t).ok())
+        .is_some_and(|d| d >= crate::route::cache::STALE_TEMP_AGE)
+}
+
+/// Remove the abandoned temporary files and folders in `dir` (best effort); returns how many.
+pub fn remove_abandoned(dir: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut n = 0;
+    for e in entries.filter_map(|e| e.ok()) {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let meta = e.metadata().ok();
+        if !is_abandoned(&name, meta.as_ref().and_then(|m| m.modified().ok())) {
+            continue;
+        }
+        let p = e.path();
+        let gone = if meta.is_some_and(|m| m.is_dir()) {
+            std::fs::remove_dir_all(&p)
+        } else {
+            std::fs::remove_file(&p)
+        };
+        n += usize::from(gone.is_ok());
+    }
+    n
+}
+
 /// Name of the temporary file for `name`: `.<name>.tmp.<host>.<pid>.<nanos>.<counter>`, unique
 /// across threads, processes and machines sharing a directory (two nodes of a cluster writing
 /// to one network store can have the same pid).
@@ -90,8 +198,8 @@ pub fn write_parquet(path: &Path, columns: &[(&str, &[f64])]) -> crate::Result<(
 /// Read the f64 columns of a Parquet file (for tests and for reusing histories).
 pub fn read_parquet(path: &Path) -> crate::Result<Vec<(String, Vec<f64>)>> {
     use polars::prelude::*;
-    let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let df = ParquetReader::new(f)
+    let bytes = crate::input::read_bytes(path, crate::input::MAX_CSV_BYTES)?;
+    let df = ParquetReader::new(std::io::Cursor::new(bytes))
         .finish()
         .map_err(|e| Error::Other(format!("{}: {e}", path.display())))?;
     let mut out = Vec::new();
@@ -103,4 +211,49 @@ pub fn read_parquet(path: &Path) -> crate::Result<Vec<(String, Vec<f64>)>> {
         out.push((c.name().to_string(), s.into_no_null_iter().collect()));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn folder_is_written_as_a_unit() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("r");
+        write_folder(&out, |t| {
+            write_atomic(&t.join("a.txt"), b"old a")?;
+            write_atomic(&t.join("b.txt"), b"old b")
+        })
+        .unwrap();
+        // A failing write (as on a full disk) leaves the earlier files as they were.
+        let e = write_folder(&out, |t| {
+            write_atomic(&t.join("a.txt"), b"new a")?;
+            Err(Error::Other("disk full".into()))
+        });
+        assert!(e.is_err());
+        assert_eq!(std::fs::read(out.join("a.txt")).unwrap(), b"old a");
+        assert_eq!(std::fs::read(out.join("b.txt")).unwrap(), b"old b");
+        // A killed writer's temporary file (pid that does not run) is removed.
+        let dead = format!(".x.tmp.{}.{}.0.0", host_tag(), u32::MAX - 1);
+        std::fs::write(out.join(&dead), b"half").unwrap();
+        write_folder(&out, |t| write_atomic(&t.join("a.txt"), b"new a")).unwrap();
+        assert_eq!(std::fs::read(out.join("a.txt")).unwrap(), b"new a");
+        let names: Vec<String> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names.len(), 2, "{names:?}");
+    }
+
+    #[test]
+    fn output_dir_checks() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("file");
+        std::fs::write(&f, b"x").unwrap();
+        let e = check_output_dir(&f, "--out").unwrap_err().to_string();
+        assert!(e.contains("--out") && e.contains("not a directory"), "{e}");
+        check_output_dir(&dir.path().join("new/sub"), "--out").unwrap();
+        assert!(dir.path().join("new/sub").is_dir());
+    }
 }

@@ -14,6 +14,9 @@ pub struct NumericTable {
     pub path: PathBuf,
     pub names: Vec<String>,
     pub columns: Vec<Vec<f64>>,
+    /// File line (1-based) of every data row; empty when unknown (then the header is taken as
+    /// line 1 and every later line as a data row).
+    pub lines: Vec<usize>,
 }
 
 impl NumericTable {
@@ -42,47 +45,186 @@ impl NumericTable {
         self.names.iter().position(|n| n == name)
     }
 
-    /// File line of data row `i` (0-based): the header is line 1.
+    /// File line of data row `i` (0-based) when the file has no comment or blank lines: the
+    /// header is line 1. Prefer [`NumericTable::line_of`].
     pub fn line_of_row(i: usize) -> usize {
         i + 2
     }
+
+    /// File line of data row `i` (0-based), counting comment and blank lines.
+    pub fn line_of(&self, i: usize) -> usize {
+        self.lines
+            .get(i)
+            .copied()
+            .unwrap_or_else(|| Self::line_of_row(i))
+    }
+
+    /// 1-based position of column `name` in a row (the "column" of a CSV location), 0 when
+    /// the table has no such column.
+    pub fn col_of(&self, name: &str) -> usize {
+        self.index_of(name).map_or(0, |i| i + 1)
+    }
+
+    /// An error about the cell of row `i` (0-based) in column `name`: file, line, cell number,
+    /// column name and value.
+    pub fn cell_error(
+        &self,
+        i: usize,
+        name: &str,
+        value: impl std::fmt::Display,
+        msg: impl Into<String>,
+    ) -> Error {
+        InputError::new(msg)
+            .in_file(&self.path)
+            .at(self.line_of(i), self.col_of(name))
+            .field(format!("column {name}"))
+            .value(value)
+            .into()
+    }
 }
 
-/// Read a CSV file with a header row whose cells are all numbers (finite unless `allow_nonfinite`).
-/// Lines starting with `#` are comments.
-pub fn read_numeric_csv(path: &Path) -> Result<NumericTable, Error> {
-    if !path.exists() {
-        return Err(Error::io(
-            path,
-            std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
-        ));
+/// Split one CSV line into cells (commas outside double quotes; quotes are kept).
+fn split_cells(line: &str) -> Vec<&str> {
+    let mut cells = Vec::new();
+    let (mut start, mut quoted) = (0, false);
+    for (i, b) in line.bytes().enumerate() {
+        match b {
+            b'"' => quoted = !quoted,
+            b',' if !quoted => {
+                cells.push(&line[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
     }
-    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
-    if meta.len() == 0 {
+    cells.push(&line[start..]);
+    cells
+}
+
+/// Read a CSV file with a header row whose cells are all finite numbers. Lines starting with
+/// `#` are comments; blank lines are skipped. The file must be a regular UTF-8 file of at most
+/// [`crate::input::MAX_CSV_BYTES`]. Errors name the file, the line (counting every line), the
+/// cell number in the row (as the column of the location) and the column name.
+pub fn read_numeric_csv(path: &Path) -> Result<NumericTable, Error> {
+    let bytes = crate::input::read_bytes(path, crate::input::MAX_CSV_BYTES)?;
+    if bytes.is_empty() {
         return Err(
             InputError::new("the file is empty; expected a header row and data rows")
                 .in_file(path)
                 .into(),
         );
     }
+    let text = crate::input::text_from_bytes(bytes, path)?;
+    parse_numeric_csv(&text, path)
+}
+
+/// Parse CSV `text` read from `origin` (see [`read_numeric_csv`]).
+pub fn parse_numeric_csv(text: &str, origin: &Path) -> Result<NumericTable, Error> {
+    let path = origin;
+    // Structure first, with real line numbers: header, then rows of as many cells.
+    let mut header: Option<(usize, Vec<String>)> = None;
+    let mut lines: Vec<usize> = Vec::new();
+    let mut body = String::with_capacity(text.len());
+    for (k, raw) in text.split('\n').enumerate() {
+        let line_no = k + 1;
+        let line = raw.strip_suffix('\r').unwrap_or(raw);
+        if line.starts_with('#') || line.trim().is_empty() {
+            continue;
+        }
+        let cells = split_cells(line);
+        match &header {
+            None => {
+                let names: Vec<String> = cells
+                    .iter()
+                    .map(|c| c.trim().trim_matches('"').to_string())
+                    .collect();
+                for (i, n) in names.iter().enumerate() {
+                    if n.is_empty() {
+                        return Err(InputError::new("empty column name in the header row")
+                            .in_file(path)
+                            .at(line_no, i + 1)
+                            .into());
+                    }
+                    if let Some(j) = names[..i].iter().position(|m| m == n) {
+                        return Err(InputError::new(format!(
+                            "column name repeated (cells {} and {}); every column needs its own name",
+                            j + 1,
+                            i + 1
+                        ))
+                        .in_file(path)
+                        .at(line_no, i + 1)
+                        .field("header")
+                        .value(n)
+                        .into());
+                    }
+                }
+                header = Some((line_no, names));
+            }
+            Some((hl, names)) => {
+                if cells.len() != names.len() {
+                    return Err(InputError::new(format!(
+                        "the row has {} cells; the header (line {hl}) has {} columns ({})",
+                        cells.len(),
+                        names.len(),
+                        names.join(", ")
+                    ))
+                    .in_file(path)
+                    .at(line_no, cells.len().min(names.len()) + 1)
+                    .into());
+                }
+                lines.push(line_no);
+            }
+        }
+        body.push_str(line);
+        body.push('\n');
+    }
+    let Some((_, header_names)) = header else {
+        return Err(
+            InputError::new("the file has only comments or blank lines; expected a header row")
+                .in_file(path)
+                .into(),
+        );
+    };
+    if lines.is_empty() {
+        return Err(InputError::new("the file has a header but no data rows")
+            .in_file(path)
+            .into());
+    }
     let df = CsvReadOptions::default()
         .with_has_header(true)
         // Schema length 0: every column is read as text and parsed below.
         .with_infer_schema_length(Some(0))
-        .with_parse_options(CsvParseOptions::default().with_comment_prefix(Some("#")))
-        .try_into_reader_with_file_path(Some(path.to_path_buf()))
-        .and_then(|r| r.finish())
+        .into_reader_with_file_handle(std::io::Cursor::new(body.into_bytes()))
+        .finish()
         .map_err(|e| {
-            Error::from(InputError::new(format!("not a readable CSV table: {e}")).in_file(path))
+            // polars' own wording (with hints about its options) is not for users: keep its
+            // first sentence only.
+            let msg = e.to_string();
+            let first = msg.split(['\n', ';']).next().unwrap_or("").trim().to_string();
+            Error::from(
+                InputError::new(format!("not a readable CSV table: {}", truncate(&first, 200)))
+                    .in_file(path),
+            )
         })?;
+    if df.height() != lines.len() || df.width() != header_names.len() {
+        // The structure check above and polars disagree (e.g. a quoted line break): fall back to
+        // counting lines from the header.
+        lines.clear();
+    }
     let mut names = Vec::new();
     let mut columns = Vec::new();
-    for col in df.columns() {
+    for (ci, col) in df.columns().iter().enumerate() {
         let name = col.name().to_string();
         let s = col
             .as_materialized_series()
             .str()
             .map_err(|e| Error::Other(format!("{}: column {name}: {e}", path.display())))?;
+        let line_of = |i: usize| {
+            lines
+                .get(i)
+                .copied()
+                .unwrap_or_else(|| NumericTable::line_of_row(i))
+        };
         let mut values = Vec::with_capacity(s.len());
         for (i, cell) in s.iter().enumerate() {
             let text = cell.unwrap_or("").trim();
@@ -93,33 +235,42 @@ pub fn read_numeric_csv(path: &Path) -> Result<NumericTable, Error> {
                     "not a number".to_string()
                 })
                 .in_file(path)
-                .at(NumericTable::line_of_row(i), 0)
+                .at(line_of(i), ci + 1)
                 .field(format!("column {name}"))
-                .value(format!("{text:?}"))
+                .value(format!("{:?}", truncate(text, 60)))
             })?;
             if !v.is_finite() {
-                return Err(InputError::new("must be a finite number")
-                    .in_file(path)
-                    .at(NumericTable::line_of_row(i), 0)
-                    .field(format!("column {name}"))
-                    .value(text)
-                    .into());
+                return Err(InputError::new(
+                    "must be a finite number (NaN, inf and values beyond ±1.8e308 are refused)",
+                )
+                .in_file(path)
+                .at(line_of(i), ci + 1)
+                .field(format!("column {name}"))
+                .value(truncate(text, 60))
+                .into());
             }
             values.push(v);
         }
         names.push(name);
         columns.push(values);
     }
-    if columns.first().is_none_or(|c| c.is_empty()) {
-        return Err(InputError::new("the file has a header but no data rows")
-            .in_file(path)
-            .into());
-    }
     Ok(NumericTable {
         path: path.to_path_buf(),
         names,
         columns,
+        lines,
     })
+}
+
+/// `s` cut to at most `max` characters, with the full length said when cut.
+pub fn truncate(s: &str, max: usize) -> String {
+    let n = s.chars().count();
+    if n <= max {
+        s.to_string()
+    } else {
+        let head: String = s.chars().take(max).collect();
+        format!("{head}… ({n} characters)")
+    }
 }
 
 #[cfg(test)]

@@ -33,6 +33,31 @@ pub struct Solution {
 /// therefore placed in contact along the load (Stribeck's Q_max ≈ 5 F/(Z cos α) per loaded row),
 /// and a small regularisation keeps the linear solve defined in directions nothing resists yet.
 pub fn solve(model: &BearingModel, load: &AppliedLoad, op: &Operating) -> Result<Solution, Error> {
+    match solve_from(model, load, op, None) {
+        Ok(s) => Ok(s),
+        Err(first) => {
+            // A light (or zero) load: the rollers' own weight is then comparable with it, and a
+            // start along the applied load can point the wrong way. Start along the net force
+            // at zero displacement instead (either sense); the first error stands if neither
+            // converges.
+            for sense in [1.0, -1.0] {
+                if let Ok(s) = solve_from(model, load, op, Some(sense)) {
+                    return Ok(s);
+                }
+            }
+            Err(first)
+        }
+    }
+}
+
+/// Newton's method from the start along the applied load (`net_start` `None`), or along the
+/// net force at zero displacement times `net_start`.
+fn solve_from(
+    model: &BearingModel,
+    load: &AppliedLoad,
+    op: &Operating,
+    net_start: Option<f64>,
+) -> Result<Solution, Error> {
     let g = &model.geometry;
     let mut eval = BearingEvaluation::new(g.z);
     let f_ext = Vector3::new(load.horizontal, load.vertical, load.axial);
@@ -46,19 +71,6 @@ pub fn solve(model: &BearingModel, load: &AppliedLoad, op: &Operating) -> Result
         let k = model.law.k;
         (q / k).powf(0.9) * (1.0 + model.law.a.powf(0.9))
     };
-    let radial = (load.horizontal.powi(2) + load.vertical.powi(2)).sqrt();
-    let mut d = Vector3::zeros();
-    if radial > 0.0 {
-        let q = 5.0 * radial / (2.0 * g.z as f64 * ce);
-        let mag = (cn + approach_for(q)) / ce;
-        d[0] = mag * load.horizontal / radial;
-        d[1] = mag * load.vertical / radial;
-    }
-    if load.axial != 0.0 {
-        let q = load.axial.abs() / (g.z as f64 * se);
-        d[2] = load.axial.signum() * (cn + approach_for(q)) / se;
-    }
-
     let residual_at = |d: &Vector3<f64>, eval: &mut BearingEvaluation| -> Vector3<f64> {
         model.evaluate(
             &RingDisplacement::from_array([d[0], d[1], d[2]]),
@@ -70,6 +82,24 @@ pub fn solve(model: &BearingModel, load: &AppliedLoad, op: &Operating) -> Result
         f_ext + Vector3::from(eval.force_on_inner)
     };
 
+    // Start: the displacement the applied load (or the net force at zero displacement) would
+    // give with the most loaded roller carrying 5/2 of the mean.
+    let start_load = match net_start {
+        None => f_ext,
+        Some(sense) => residual_at(&Vector3::zeros(), &mut eval) * sense,
+    };
+    let radial = (start_load[0].powi(2) + start_load[1].powi(2)).sqrt();
+    let mut d = Vector3::zeros();
+    if radial > 0.0 {
+        let q = 5.0 * radial / (2.0 * g.z as f64 * ce);
+        let mag = (cn + approach_for(q)) / ce;
+        d[0] = mag * start_load[0] / radial;
+        d[1] = mag * start_load[1] / radial;
+    }
+    if start_load[2] != 0.0 {
+        let q = start_load[2].abs() / (g.z as f64 * se);
+        d[2] = start_load[2].signum() * (cn + approach_for(q)) / se;
+    }
     let mut r = residual_at(&d, &mut eval);
     let mut iterations = 0;
     // Regularisation: a stiffness far below any loaded roller's (1e-9 of one roller at 1 kN).

@@ -114,6 +114,26 @@ fn validate(a: &BearingArgs) -> crate::Result<()> {
 pub fn run(a: BearingArgs) -> crate::Result<u8> {
     validate(&a)?;
     let loaded = config::load::<BearingSpec>("bearing", &a.bearing)?;
+    // With gravity, a load lighter than a few times the rollers' own weight leaves the ring's
+    // position undetermined (the weight is carried inside the clearance): say so instead of a
+    // solver failure. Zero load is fine without gravity.
+    if !a.no_gravity {
+        let s = &loaded.value;
+        let weight_kn = 2.0 * s.rollers_per_row as f64 * s.roller_mass_kg * 9.81e-3;
+        let min_kn = 2.5 * weight_kn;
+        let total = (a.radial_kn.powi(2) + a.axial_kn.powi(2) + a.longitudinal_kn.powi(2)).sqrt();
+        if total < min_kn {
+            return Err(crate::InputError::new(format!(
+                "with the rollers' own weight ({:.3} kN for this bearing) the total load must be \
+                 at least {min_kn:.3} kN (2.5 × the weight): below it the ring's position in the \
+                 clearance is undetermined; add --no-gravity for a lighter or zero load",
+                weight_kn
+            ))
+            .field("--radial-kn")
+            .value(crate::error::num(a.radial_kn))
+            .into());
+        }
+    }
     let mut geom = BearingGeometry::from_spec(&loaded.value);
     let clearance_um = a.clearance_um.unwrap_or(loaded.value.radial_clearance_um);
     if let Some(c) = a.clearance_um {

@@ -25,6 +25,14 @@ pub struct CheckArgs {
 pub fn run(a: CheckArgs) -> crate::Result<u8> {
     let set = rules::load(&a.rules)?;
     let report = rules::read_report(&a.report)?;
+    if !crate::report::verify::is_sealed(&report) {
+        eprintln!(
+            "note: {} has no content digest (written before reports were sealed): its \
+             consistency was checked, but an edit cannot be detected; regenerate it with \
+             `axlelife run` to make it verifiable",
+            a.report.display()
+        );
+    }
     check_and_print(&set, &report, a.format, a.junit.as_deref())
 }
 

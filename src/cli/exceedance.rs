@@ -33,6 +33,14 @@ pub struct ExceedanceArgs {
     pub out: PathBuf,
 }
 
+/// The first cell of a CSV text that is not a finite number or text (inf, NaN).
+fn first_nonfinite_cell(csv: &str) -> Option<String> {
+    csv.lines().skip(1).flat_map(|l| l.split(',')).find_map(|c| {
+        let lc = c.to_ascii_lowercase();
+        (lc.contains("inf") || lc.contains("nan")).then(|| c.to_string())
+    })
+}
+
 pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
     let mut v = Validator::for_cli();
     v.optional("--per-km", a.per_km, |v, f, x| v.positive(f, x));
@@ -43,6 +51,12 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
     v.finish()?;
     let table = read_numeric_csv(&a.file)?;
     let (x, column) = select_column(&table, &a.column)?;
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    super::rainflow::check_span(lo, hi, &table, &column)?;
     // ASTM counting with half cycles: the same counts as `rainflow` with its defaults.
     let counted = count_cycles(x, Method::Astm, ResiduePolicy::Half);
     let cycles = counted.sink.0;
@@ -82,6 +96,18 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
                 // Rainflow cycles are separate closed loops, so the ranges are not declustered.
                 let rate = fit.n / k;
                 let top = fit.level_once_in(rate, d);
+                if !top.is_finite() || !rate.is_finite() {
+                    return Err(InputError::new(format!(
+                        "the tail level exceeded once in the design distance is not a finite \
+                         number (rate {} cycles/km over {} km); the ratio of the distances is \
+                         out of range",
+                        crate::error::num(rate),
+                        crate::error::num(d)
+                    ))
+                    .field("--extrapolate-km / --per-km")
+                    .value(format!("{} / {}", crate::error::num(d), crate::error::num(k)))
+                    .into());
+                }
                 let _ = writeln!(
                     note,
                     "tail: GPD over range {u} ({} cycles): sigma {:.6}, xi {:.4}; range exceeded once in {d} km: {top:.6}",
@@ -124,6 +150,27 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
                 let _ = writeln!(csv, "{s},,,{},gpd", fit.exceedances(s, rate, d));
             }
         }
+    }
+    // Every number written must be finite: a ratio D/K beyond the float range (e.g. --per-km
+    // 1e-300 with --extrapolate-km 1e300) would write inf and NaN.
+    if let Some(bad) = first_nonfinite_cell(&csv) {
+        let mut e = InputError::new(format!(
+            "the output would hold a non-finite number ({bad}); the scale factors are out of \
+             the float range: cycles/K = {}, cycles·D/K = {}",
+            a.per_km.map_or("-".into(), |k| crate::error::num(total / k)),
+            match (a.per_km, a.extrapolate_km) {
+                (Some(k), Some(d)) => crate::error::num(total * d / k),
+                _ => "-".into(),
+            }
+        ));
+        e = match (a.per_km, a.extrapolate_km) {
+            (Some(k), Some(d)) => e
+                .field("--extrapolate-km / --per-km")
+                .value(format!("{} / {}", crate::error::num(d), crate::error::num(k))),
+            (Some(k), None) => e.field("--per-km").value(crate::error::num(k)),
+            _ => e.in_file(&a.file),
+        };
+        return Err(e.into());
     }
     crate::report_io::write_atomic(&a.out, csv.as_bytes())?;
     println!(

@@ -109,7 +109,7 @@ struct Output {
 fn row_error(t: &NumericTable, i: usize, col: &str, v: f64, msg: &str) -> InputError {
     InputError::new(msg.to_string())
         .in_file(&t.path)
-        .at(NumericTable::line_of_row(i), 0)
+        .at(t.line_of(i), t.col_of(col))
         .field(format!("column {col}"))
         .value(v)
 }
@@ -180,7 +180,19 @@ pub fn read_spectrum(path: &Path) -> crate::Result<Vec<LoadStep>> {
             revolutions: w[i],
         });
     }
-    if errors.is_empty() && steps.iter().map(|s| s.revolutions).sum::<f64>() <= 0.0 {
+    let weight_sum: f64 = steps.iter().map(|s| s.revolutions).sum();
+    if errors.is_empty() && !weight_sum.is_finite() {
+        errors.push(
+            InputError::new(
+                "the column sums beyond the float range (1.8e308); give relative weights \
+                 (e.g. shares) or revolutions in a smaller unit",
+            )
+            .in_file(path)
+            .field(format!("column {}", weight_col.unwrap_or("")))
+            .value(crate::error::num(weight_sum)),
+        );
+    }
+    if errors.is_empty() && weight_sum <= 0.0 {
         errors.push(
             InputError::new(format!(
                 "the `{}` column sums to 0; at least one step needs a positive weight",
@@ -309,6 +321,30 @@ pub fn run(a: LifeArgs) -> crate::Result<u8> {
     let rr = RacewayRatings::from_rating(r.c_n, &g, k.lambda_nu);
     let rl = acc.life(&rr);
 
+    // Every result must be a finite positive number; an overflow names the load input.
+    for (name, x) in [
+        ("P_eq", p_eq),
+        ("L10 (ISO 281)", l10),
+        ("L10 (raceway method)", rl.l10_mrev),
+        ("L_nm", lnm),
+    ] {
+        if !(x.is_finite() && x > 0.0) {
+            let what = if a.spectrum.is_some() {
+                "the load spectrum's loads or weights"
+            } else {
+                "--radial-kn / --axial-kn"
+            };
+            return Err(crate::Error::Input(vec![InputError::new(format!(
+                "{name} comes out as {} (not a finite positive number): {what} are beyond what \
+                 the life formulas can evaluate",
+                crate::error::num(x)
+            ))
+            .field(match &a.spectrum {
+                Some(p) => p.display().to_string(),
+                None => "--radial-kn".into(),
+            })]));
+        }
+    }
     let out = Output {
         bearing: g.name.clone(),
         c_n: r.c_n,

@@ -53,6 +53,7 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
     };
     let store = super::run_conditions::absolute(&a.store)?;
     let out = super::run_conditions::absolute(&a.out)?;
+    crate::report_io::check_output_dir(&out, "--out")?;
     let junit = a
         .junit
         .as_ref()

@@ -80,6 +80,7 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{name}-plan")));
+    crate::report_io::check_output_dir(&out, "--out")?;
     let cache = a.exec.cache()?;
     let bar = Bar::on_stderr();
     // The longest interval uses every polygon state of the sweep: it names a failing condition.

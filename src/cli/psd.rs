@@ -56,6 +56,24 @@ pub fn run(a: PsdArgs) -> crate::Result<u8> {
     let mut v = Validator::for_cli();
     v.optional("--segment-m", a.segment_m, |v, f, x| v.positive(f, x));
     v.range("--overlap", a.overlap, 0.0, 0.95);
+    // --component is checked whether or not --against is given: a misspelt value must not
+    // pass silently.
+    if let Some(c) = &a.component {
+        if target_terms(c).is_none() {
+            v.fail(
+                "--component",
+                c,
+                "unknown component; one of vertical, alignment, cross_level, gauge, left_z, \
+                 right_z, left_y, right_y",
+            );
+        } else if a.against.is_none() {
+            v.fail(
+                "--component",
+                c,
+                "only applies with --against (the spectrum to compare with)",
+            );
+        }
+    }
     v.finish()?;
     let t = read_numeric_csv(&a.file)?;
     let median = check_distance(&t, "distance_m", None)?;

@@ -4,7 +4,7 @@
 
 use crate::route::cache::Cache;
 use crate::route::execute::{execute, Progress};
-use crate::{config::Validator, route, Error};
+use crate::{route, Error};
 use clap::Args;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -115,9 +115,7 @@ impl Progress for Bar {
 /// Shared by every command that simulates or aggregates.
 pub(crate) fn threads_or_cores(threads: Option<usize>) -> crate::Result<usize> {
     if let Some(t) = threads {
-        let mut v = Validator::for_cli();
-        v.at_least("--threads", t as i64, 1);
-        v.finish()?;
+        crate::input::check_threads(t)?;
     }
     Ok(threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
@@ -154,6 +152,8 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         println!("{} conditions", exp.conditions.len());
         return Ok(super::EXIT_OK);
     }
+    // The output folder must be usable before hours of simulation.
+    crate::report_io::check_output_dir(&out, "--out")?;
     let cache = a.exec.cache()?;
     let bar = Bar::on_stderr();
     let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)

@@ -182,6 +182,9 @@ impl Validate for IrregularitySpec {
     }
 }
 
+/// Most channels a case may record into its histories.
+pub const MAX_OUTPUT_CHANNELS: usize = 1000;
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
@@ -247,6 +250,25 @@ impl Validate for CaseSpec {
         }
         v.nested("output", |v| {
             v.range("rate_hz", self.output.rate_hz, 1.0, 1e6);
+            let ch = &self.output.channels;
+            if ch.len() > MAX_OUTPUT_CHANNELS {
+                v.fail(
+                    "channels",
+                    format!("{} channels", ch.len()),
+                    format!("at most {MAX_OUTPUT_CHANNELS} channels"),
+                );
+            } else {
+                let mut seen = std::collections::HashMap::new();
+                for (i, c) in ch.iter().enumerate() {
+                    if let Some(first) = seen.insert(c.as_str(), i) {
+                        v.fail(
+                            &format!("channels[{i}]"),
+                            c,
+                            format!("duplicate channel (also channels[{first}])"),
+                        );
+                    }
+                }
+            }
         });
     }
 }

@@ -179,7 +179,7 @@ pub fn load<T: DeserializeOwned + Validate>(
         }
     }
     let path = PathBuf::from(name_or_path);
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let text = crate::input::read_text(&path, crate::input::MAX_YAML_BYTES)?;
     let value = parse(&text, &path)?;
     Ok(Loaded {
         value,

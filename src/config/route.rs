@@ -44,6 +44,13 @@ pub struct RouteSpec {
     pub segments: Vec<SegmentSpec>,
 }
 
+/// Longest route name (it names the report folder).
+pub const MAX_NAME_CHARS: usize = 100;
+/// Most segments in one route.
+pub const MAX_SEGMENTS: usize = 10_000;
+/// Most load states in one route.
+pub const MAX_LOAD_STATES: usize = 100;
+
 fn default_seed() -> u64 {
     1
 }
@@ -268,11 +275,17 @@ impl Validate for RouteSpec {
             .name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
+            || !self.name.starts_with(|c: char| c.is_ascii_alphanumeric())
+            || self.name.len() > MAX_NAME_CHARS
         {
+            // It names the report folder: no path separators, no `.`/`..` or hidden names.
             v.fail(
                 "name",
-                &self.name,
-                "letters, digits, `-`, `_` and `.` only (it names the report folder)",
+                format!("{:?}", self.name),
+                format!(
+                    "letters, digits, `-`, `_` and `.` only, starting with a letter or digit, at \
+                     most {MAX_NAME_CHARS} characters (it names the report folder)"
+                ),
             );
         }
         v.nested("service", |v| {
@@ -316,6 +329,14 @@ impl Validate for RouteSpec {
         if self.load_states.is_empty() {
             v.fail("load_states", "[]", "needs at least one load state");
         }
+        if self.load_states.len() > MAX_LOAD_STATES {
+            v.fail(
+                "load_states",
+                self.load_states.len(),
+                format!("at most {MAX_LOAD_STATES} load states"),
+            );
+        }
+        let mut seen = std::collections::HashSet::new();
         for (i, l) in self.load_states.iter().enumerate() {
             v.nested(format!("load_states[{i}]"), |v| {
                 if l.name.trim().is_empty() {
@@ -324,7 +345,7 @@ impl Validate for RouteSpec {
                 v.range("payload_kg", l.payload_kg, 0.0, 50_000.0);
                 v.range("share", l.share, 0.0, 1e6);
             });
-            if self.load_states[..i].iter().any(|o| o.name == l.name) {
+            if !seen.insert(l.name.as_str()) {
                 v.fail(&format!("load_states[{i}].name"), &l.name, "duplicate name");
             }
         }
@@ -361,8 +382,9 @@ impl Validate for RouteSpec {
                 );
             }
             v.each("polygon", &w.polygon);
+            let mut seen = std::collections::HashSet::new();
             for (i, o) in w.polygon.iter().enumerate() {
-                if w.polygon[..i].iter().any(|p| p.order == o.order) {
+                if !seen.insert(o.order) {
                     v.fail(&format!("polygon[{i}].order"), o.order, "duplicate order");
                 }
             }
@@ -396,9 +418,17 @@ impl Validate for RouteSpec {
         if self.segments.is_empty() {
             v.fail("segments", "[]", "needs at least one segment");
         }
+        if self.segments.len() > MAX_SEGMENTS {
+            v.fail(
+                "segments",
+                self.segments.len(),
+                format!("at most {MAX_SEGMENTS} segments per route (merge similar segments)"),
+            );
+        }
+        let mut seen = std::collections::HashSet::new();
         for (i, s) in self.segments.iter().enumerate() {
             v.item(format!("segments[{i}]"), s);
-            if self.segments[..i].iter().any(|o| o.name == s.name) {
+            if !seen.insert(s.name.as_str()) {
                 v.fail(&format!("segments[{i}].name"), &s.name, "duplicate name");
             }
         }

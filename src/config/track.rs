@@ -100,14 +100,31 @@ impl Validate for TrackSpec {
 
 impl Validate for RailSpec {
     fn validate(&self, v: &mut Validator) {
-        v.positive("mass_per_m_kg", self.mass_per_m_kg);
-        v.positive("youngs_modulus_pa", self.youngs_modulus_pa);
+        // Upper bounds: generous multiples of real rails (CHN60: 60.64 kg/m, 2.06e11 Pa,
+        // 7.7e-3 m², 3.2e-5 m⁴), so that a unit slip or a 1e300 is refused.
+        v.positive_at_most("mass_per_m_kg", self.mass_per_m_kg, 500.0, " kg/m");
+        v.positive_at_most("youngs_modulus_pa", self.youngs_modulus_pa, 1e12, " Pa");
         v.open_range("poisson_ratio", self.poisson_ratio, 0.0, 0.5);
-        v.positive("area_m2", self.area_m2);
-        v.positive("second_moment_vertical_m4", self.second_moment_vertical_m4);
-        v.positive("second_moment_lateral_m4", self.second_moment_lateral_m4);
-        v.positive("torsion_constant_m4", self.torsion_constant_m4);
-        v.positive("polar_inertia_kg_m2_per_m", self.polar_inertia_kg_m2_per_m);
+        v.positive_at_most("area_m2", self.area_m2, 0.1, " m²");
+        v.positive_at_most(
+            "second_moment_vertical_m4",
+            self.second_moment_vertical_m4,
+            1e-2,
+            " m⁴",
+        );
+        v.positive_at_most(
+            "second_moment_lateral_m4",
+            self.second_moment_lateral_m4,
+            1e-2,
+            " m⁴",
+        );
+        v.positive_at_most("torsion_constant_m4", self.torsion_constant_m4, 1e-2, " m⁴");
+        v.positive_at_most(
+            "polar_inertia_kg_m2_per_m",
+            self.polar_inertia_kg_m2_per_m,
+            100.0,
+            " kg·m²/m",
+        );
         v.range("foot_width_m", self.foot_width_m, 0.05, 0.3);
         v.range(
             "head_above_shear_centre_m",
@@ -124,10 +141,26 @@ impl Validate for RailSpec {
     }
 }
 
+/// Largest stiffness of a track element per support, N/m (100 × the stiffest real element,
+/// CA mortar ≈ 1e9 N/m per support): beyond it the element is rigid for the model.
+pub const MAX_TRACK_STIFFNESS_N_PER_M: f64 = 1e11;
+/// Largest damping of a track element per support, N·s/m.
+pub const MAX_TRACK_DAMPING_N_S_PER_M: f64 = 1e8;
+
 impl Validate for KelvinSpec {
     fn validate(&self, v: &mut Validator) {
-        v.positive("stiffness_n_per_m", self.stiffness_n_per_m);
-        v.non_negative("damping_n_s_per_m", self.damping_n_s_per_m);
+        v.positive_at_most(
+            "stiffness_n_per_m",
+            self.stiffness_n_per_m,
+            MAX_TRACK_STIFFNESS_N_PER_M,
+            " N/m (a rigid base is `foundation: {type: rigid}`)",
+        );
+        v.non_negative_at_most(
+            "damping_n_s_per_m",
+            self.damping_n_s_per_m,
+            MAX_TRACK_DAMPING_N_S_PER_M,
+            " N·s/m",
+        );
     }
 }
 
@@ -148,7 +181,12 @@ impl Validate for FoundationSpec {
                 ca_mortar,
                 subgrade,
             } => {
-                v.positive("slab_mass_per_support_kg", *slab_mass_per_support_kg);
+                v.positive_at_most(
+                    "slab_mass_per_support_kg",
+                    *slab_mass_per_support_kg,
+                    1e5,
+                    " kg",
+                );
                 v.item("ca_mortar", ca_mortar);
                 v.item("subgrade", subgrade);
             }
@@ -158,8 +196,13 @@ impl Validate for FoundationSpec {
                 ballast,
                 subgrade,
             } => {
-                v.positive("sleeper_mass_per_rail_kg", *sleeper_mass_per_rail_kg);
-                v.positive("ballast_mass_kg", *ballast_mass_kg);
+                v.positive_at_most(
+                    "sleeper_mass_per_rail_kg",
+                    *sleeper_mass_per_rail_kg,
+                    1e4,
+                    " kg",
+                );
+                v.positive_at_most("ballast_mass_kg", *ballast_mass_kg, 1e5, " kg");
                 v.item("ballast", ballast);
                 v.item("subgrade", subgrade);
             }

@@ -103,6 +103,29 @@ impl<'a> Validator<'a> {
         }
     }
 
+    /// 0 < x ≤ max: a positive physical quantity with a plausible upper bound (a value far
+    /// beyond it, 1e300 say, would make the model degenerate: a receptance of exactly 0).
+    pub fn positive_at_most(&mut self, field: &str, x: f64, max: f64, unit: &str) {
+        if self.finite(field, x) && !(x > 0.0 && x <= max) {
+            self.fail(
+                field,
+                x,
+                format!("must be in (0, {}]{unit}", crate::error::num(max)),
+            );
+        }
+    }
+
+    /// 0 ≤ x ≤ max.
+    pub fn non_negative_at_most(&mut self, field: &str, x: f64, max: f64, unit: &str) {
+        if self.finite(field, x) && !(0.0..=max).contains(&x) {
+            self.fail(
+                field,
+                x,
+                format!("must be in [0, {}]{unit}", crate::error::num(max)),
+            );
+        }
+    }
+
     /// x ≥ 0 and finite.
     pub fn non_negative(&mut self, field: &str, x: f64) {
         if self.finite(field, x) && x < 0.0 {

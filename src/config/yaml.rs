@@ -13,7 +13,12 @@ use yaml_rust2::parser::{Event, MarkedEventReceiver, Parser};
 use yaml_rust2::scanner::Marker;
 
 /// Deserialise `text` (read from `origin`) into `T`, turning parser errors into [`InputError`]s.
+///
+/// Before serde runs, the text is checked for NUL bytes (a leading byte-order mark is dropped),
+/// and [`prescan`] refuses nesting deeper than [`crate::input::MAX_YAML_DEPTH`], duplicate keys
+/// (at the line of the second one) and tags other than the YAML core ones.
 pub fn from_str<T: DeserializeOwned>(text: &str, origin: &Path) -> Result<T, Error> {
+    let text = crate::input::clean_text(text, origin)?;
     if text.trim().is_empty() {
         return Err(
             InputError::new("the file is empty; expected a YAML mapping")
@@ -21,6 +26,7 @@ pub fn from_str<T: DeserializeOwned>(text: &str, origin: &Path) -> Result<T, Err
                 .into(),
         );
     }
+    prescan(text, origin)?;
     serde_yaml::from_str::<T>(text).map_err(|e| {
         let mut err = InputError::new(clean_message(&e.to_string())).in_file(origin);
         if let Some(loc) = e.location() {
@@ -28,6 +34,182 @@ pub fn from_str<T: DeserializeOwned>(text: &str, origin: &Path) -> Result<T, Err
         }
         Error::from(err)
     })
+}
+
+/// Core-schema tags (`!!str` …), the only ones accepted: a custom tag would be ignored by the
+/// deserialiser, so a file relying on one would be read as something else than meant.
+const CORE_TAGS: [&str; 8] = ["str", "int", "float", "bool", "null", "map", "seq", "binary"];
+
+/// One pass over the YAML events, before deserialising: nesting depth, duplicate keys and
+/// tags, each reported at its line. Stops at the first problem, so that its cost is bounded by
+/// the position of the problem (a document nested 100 000 levels deep is refused after
+/// reading [`crate::input::MAX_YAML_DEPTH`] levels). A syntax error is left to the
+/// deserialiser, whose message is reported.
+pub fn prescan(text: &str, origin: &Path) -> Result<(), Error> {
+    use std::collections::HashMap;
+    enum F {
+        Map {
+            expect_key: bool,
+            keys: HashMap<String, usize>,
+        },
+        Seq,
+    }
+    fn done(stack: &mut [F]) {
+        if let Some(F::Map { expect_key, .. }) = stack.last_mut() {
+            *expect_key = !*expect_key;
+        }
+    }
+    let at = |m: &Marker, msg: String| -> Error {
+        InputError::new(msg)
+            .in_file(origin)
+            .at(m.line(), m.col() + 1)
+            .into()
+    };
+    let check_tag = |tag: &Option<yaml_rust2::parser::Tag>, m: &Marker| -> Result<(), Error> {
+        match tag {
+            None => Ok(()),
+            Some(t)
+                if (t.handle == "!!" || t.handle == "tag:yaml.org,2002:")
+                    && CORE_TAGS.contains(&t.suffix.as_str()) =>
+            {
+                Ok(())
+            }
+            Some(t) => Err(at(
+                m,
+                format!(
+                    "unknown YAML tag `{}{}`; tags are not used in these files (only the core \
+                     tags !!str, !!int, !!float, !!bool, !!null are accepted)",
+                    t.handle, t.suffix
+                ),
+            )),
+        }
+    };
+    let max = crate::input::MAX_YAML_DEPTH;
+    if let Some((line, col)) = flow_depth_exceeded(text, max) {
+        return Err(InputError::new(format!(
+            "nesting deeper than {max} levels; the input files nest a few levels"
+        ))
+        .in_file(origin)
+        .at(line, col)
+        .into());
+    }
+    let mut stack: Vec<F> = Vec::new();
+    let mut parser = Parser::new_from_str(text);
+    loop {
+        let Ok((ev, mark)) = parser.next_token() else {
+            return Ok(());
+        };
+        match ev {
+            Event::StreamEnd => return Ok(()),
+            Event::Scalar(v, _, _, tag) => {
+                check_tag(&tag, &mark)?;
+                if let Some(F::Map {
+                    expect_key: true,
+                    keys,
+                }) = stack.last_mut()
+                {
+                    if let Some(first) = keys.insert(v.clone(), mark.line()) {
+                        return Err(at(
+                            &mark,
+                            format!(
+                                "duplicate key `{}` (first at line {first}); each key may appear \
+                                 once in a mapping",
+                                crate::table::truncate(&v, 60)
+                            ),
+                        ));
+                    }
+                }
+                done(&mut stack);
+            }
+            Event::Alias(_) => done(&mut stack),
+            Event::MappingStart(_, ref tag) | Event::SequenceStart(_, ref tag) => {
+                check_tag(tag, &mark)?;
+                if stack.len() >= max {
+                    return Err(at(
+                        &mark,
+                        format!("nesting deeper than {max} levels; the input files nest a few levels"),
+                    ));
+                }
+                stack.push(if matches!(ev, Event::MappingStart(..)) {
+                    F::Map {
+                        expect_key: true,
+                        keys: HashMap::new(),
+                    }
+                } else {
+                    F::Seq
+                });
+            }
+            Event::MappingEnd | Event::SequenceEnd => {
+                stack.pop();
+                done(&mut stack);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Position (1-based line, column) of the first flow bracket (`[`, `{`) nested deeper than
+/// `max`, by a linear scan of the text. The event parser cannot be used for this: it looks
+/// ahead to the end of a flow collection before it reports its start, which takes time
+/// quadratic in the depth. A bracket opens a flow collection inside one, or where a value
+/// starts (line start, after `:`, `-`, `?` and spaces); quoted text and comments are skipped,
+/// so a `[` inside a plain scalar (`range [0, 1)`) is not counted.
+fn flow_depth_exceeded(text: &str, max: usize) -> Option<(usize, usize)> {
+    let (mut depth, mut line, mut col) = (0usize, 1usize, 0usize);
+    let mut quote: Option<char> = None;
+    let mut escaped = false;
+    let mut comment = false;
+    // Last non-space character on this line outside quotes (None: only spaces so far).
+    let mut prev: Option<char> = None;
+    let mut last = '\n';
+    for ch in text.chars() {
+        let before = std::mem::replace(&mut last, ch);
+        if ch == '\n' {
+            line += 1;
+            col = 0;
+            comment = false;
+            prev = None;
+            if quote.is_none() {
+                escaped = false;
+            }
+            continue;
+        }
+        col += 1;
+        if comment {
+            continue;
+        }
+        if let Some(q) = quote {
+            if escaped {
+                escaped = false;
+            } else if q == '"' && ch == '\\' {
+                escaped = true;
+            } else if ch == q {
+                quote = None;
+                prev = Some(ch);
+            }
+            continue;
+        }
+        match ch {
+            '#' if matches!(before, ' ' | '\t' | '\n') => comment = true,
+            '"' | '\'' if depth > 0 || matches!(prev, None | Some(':' | '-' | '?' | ',' | '[' | '{')) => {
+                quote = Some(ch)
+            }
+            '[' | '{' if depth > 0 || matches!(prev, None | Some(':' | '-' | '?')) => {
+                depth += 1;
+                if depth > max {
+                    return Some((line, col));
+                }
+                prev = Some(ch);
+            }
+            ']' | '}' if depth > 0 => {
+                depth -= 1;
+                prev = Some(ch);
+            }
+            ' ' | '\t' => {}
+            _ => prev = Some(ch),
+        }
+    }
+    None
 }
 
 /// serde_yaml (and serde_json) append " at line L column C" to their messages; the location is
@@ -167,6 +349,26 @@ mod tests {
         assert_eq!(l.locate("material.e_gpa"), Some((7, 10)));
         // Unknown leaf falls back to its parent.
         assert_eq!(l.locate("material.nothing").map(|x| x.0), Some(7));
+    }
+
+    #[test]
+    fn flow_depth_is_found_in_linear_time() {
+        let deep = format!("name: {}", "[".repeat(100_000));
+        let t = std::time::Instant::now();
+        assert_eq!(flow_depth_exceeded(&deep, 64), Some((1, 7 + 64)));
+        assert!(t.elapsed().as_millis() < 100);
+        // Brackets in plain scalars, quotes and comments are not nesting.
+        let ok = "a: range [0, 1)\nb: \"[[[[\"\nc: [1, [2]] # [[[[\n";
+        assert_eq!(flow_depth_exceeded(&ok.repeat(100), 2), None);
+        assert_eq!(flow_depth_exceeded("a: [[[1]]]", 2), Some((1, 6)));
+        let e = from_str::<serde_yaml::Value>(&deep, Path::new("d.yaml")).unwrap_err();
+        assert!(e.to_string().contains("d.yaml:1:71: nesting deeper than 64"), "{e}");
+        let dup = from_str::<serde_yaml::Value>("a: 1\nb: 2\na: 3\n", Path::new("d.yaml"));
+        let e = dup.unwrap_err().to_string();
+        assert!(e.starts_with("d.yaml:3:1: duplicate key `a` (first at line 1)"), "{e}");
+        let e = from_str::<serde_yaml::Value>("a: !x 1\n", Path::new("d.yaml")).unwrap_err();
+        assert!(e.to_string().contains("unknown YAML tag `!x`"), "{e}");
+        assert!(from_str::<serde_yaml::Value>("a: !!str 1\n", Path::new("d.yaml")).is_ok());
     }
 
     #[test]

@@ -67,7 +67,7 @@ pub struct MeasuredProfile {
 fn cell_error(t: &NumericTable, row: usize, col: &str, value: f64, msg: String) -> Error {
     InputError::new(msg)
         .in_file(&t.path)
-        .at(NumericTable::line_of_row(row), 0)
+        .at(t.line_of(row), t.col_of(col))
         .field(format!("column {col}"))
         .value(value)
         .into()
@@ -99,7 +99,7 @@ pub fn check_distance(t: &NumericTable, name: &str, max_gap_m: Option<f64>) -> R
                 s[i],
                 format!(
                     "distance must increase strictly; the previous row (line {}) has {}",
-                    NumericTable::line_of_row(i - 1),
+                    t.line_of(i - 1),
                     s[i - 1]
                 ),
             ));
@@ -128,7 +128,7 @@ pub fn check_distance(t: &NumericTable, name: &str, max_gap_m: Option<f64>) -> R
                 s[i],
                 format!(
                     "gap of {step} m after line {} exceeds {rule}; split the file or fill the gap",
-                    NumericTable::line_of_row(i - 1)
+                    t.line_of(i - 1)
                 ),
             ));
         }

@@ -43,6 +43,25 @@ pub fn passing_frequency_hz(speed_m_s: f64, order: u32, radius_m: f64) -> f64 {
     speed_m_s * order as f64 / (2.0 * PI * radius_m)
 }
 
+/// Highest polygon order accepted: waves per wheel revolution. Order 1000 is a 2.9 mm
+/// wavelength on a 920 mm wheel; shorter waves are roughness, and far higher orders would be
+/// sub-millimetre (4e9: sub-nanometre) and aliased by any time step to an apparently round wheel.
+pub const MAX_POLYGON_ORDER: u32 = 1000;
+
+fn check_order(v: &mut Validator, order: u32) {
+    if !(1..=MAX_POLYGON_ORDER).contains(&order) {
+        v.fail(
+            "order",
+            order,
+            format!(
+                "must be in [1, {MAX_POLYGON_ORDER}] (waves per wheel revolution; order \
+                 {MAX_POLYGON_ORDER} is a 2.9 mm wavelength on a 920 mm wheel, shorter waves are \
+                 roughness and would be aliased by the time step)"
+            ),
+        );
+    }
+}
+
 /// One harmonic of a polygon (input file form).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -58,9 +77,7 @@ pub struct HarmonicSpec {
 
 impl Validate for HarmonicSpec {
     fn validate(&self, v: &mut Validator) {
-        if self.order == 0 {
-            v.fail("order", self.order, "must be ≥ 1");
-        }
+        check_order(v, self.order);
         v.range("amplitude_mm", self.amplitude_mm, 0.0, 5.0);
         v.range("phase_deg", self.phase_deg, -360.0, 360.0);
     }
@@ -242,9 +259,7 @@ pub struct GrowthOrderSpec {
 
 impl Validate for GrowthOrderSpec {
     fn validate(&self, v: &mut Validator) {
-        if self.order == 0 {
-            v.fail("order", self.order, "must be ≥ 1");
-        }
+        check_order(v, self.order);
         if self.km.is_empty() || self.km.len() != self.amplitude_mm.len() {
             v.fail(
                 "km",

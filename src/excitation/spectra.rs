@@ -539,7 +539,7 @@ impl Spectrum {
             if x <= 0.0 {
                 return Err(InputError::new("must be > 0")
                     .in_file(path)
-                    .at(NumericTable::line_of_row(i), 0)
+                    .at(t.line_of(i), freq_col + 1)
                     .field(format!("column {fname}"))
                     .value(x)
                     .into());
@@ -557,11 +557,11 @@ impl Spectrum {
             if (f[i] > f[i - 1]) != ascending || f[i] == f[i - 1] {
                 return Err(InputError::new(format!(
                     "must be strictly monotonic (rows {} and {} are not)",
-                    NumericTable::line_of_row(i - 1),
-                    NumericTable::line_of_row(i)
+                    t.line_of(i - 1),
+                    t.line_of(i)
                 ))
                 .in_file(path)
-                .at(NumericTable::line_of_row(i), 0)
+                .at(t.line_of(i), freq_col + 1)
                 .field(format!("column {fname}"))
                 .value(raw[i])
                 .into());
@@ -603,7 +603,7 @@ impl Spectrum {
                     return Err(
                         InputError::new("PSD values must be > 0 (log–log interpolation)")
                             .in_file(path)
-                            .at(NumericTable::line_of_row(i), 0)
+                            .at(t.line_of(i), ci + 1)
                             .field(format!("column {name}"))
                             .value(v)
                             .into(),
@@ -616,7 +616,7 @@ impl Spectrum {
                          check the column's unit"
                     ))
                     .in_file(path)
-                    .at(NumericTable::line_of_row(i), 0)
+                    .at(t.line_of(i), ci + 1)
                     .field(format!("column {name}"))
                     .value(format!("{v:e}"))
                     .into());

@@ -159,5 +159,7 @@ pub fn sample_report() -> Report {
             conditions_simulated: 1,
             conditions_from_cache: 0,
         },
+        coverage: None,
+        content_digest: None,
     }
 }

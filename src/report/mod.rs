@@ -16,15 +16,23 @@ pub mod fixture;
 pub mod html;
 pub mod markdown;
 pub mod tables;
+pub mod verify;
 
 /// Write `report.json`, `report.md`, `report.html` and the tables (CSV and Parquet) into `dir`,
-/// each file atomically.
+/// as a unit ([`crate::report_io::write_folder`]: a failure leaves an earlier report whole).
+///
+/// The written report is sealed ([`verify::seal`]: coverage and content digest), as the last
+/// step, so that `check` can tell an edited or incomplete report.
 pub fn write_all(r: &Report, dir: &std::path::Path) -> crate::Result<()> {
-    use crate::report_io::write_atomic;
-    std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
-    let json = serde_json::to_string_pretty(r).map_err(|e| crate::Error::Other(e.to_string()))?;
-    write_atomic(&dir.join("report.json"), format!("{json}\n").as_bytes())?;
-    write_atomic(&dir.join("report.md"), markdown::render(r).as_bytes())?;
-    write_atomic(&dir.join("report.html"), html::render(r).as_bytes())?;
-    tables::write_all(r, dir)
+    let mut sealed = r.clone();
+    verify::seal(&mut sealed);
+    let r = &sealed;
+    crate::report_io::write_folder(dir, |dir| {
+        use crate::report_io::write_atomic;
+        let json = serde_json::to_string_pretty(r).map_err(|e| crate::Error::Other(e.to_string()))?;
+        write_atomic(&dir.join("report.json"), format!("{json}\n").as_bytes())?;
+        write_atomic(&dir.join("report.md"), markdown::render(r).as_bytes())?;
+        write_atomic(&dir.join("report.html"), html::render(r).as_bytes())?;
+        tables::write_all(r, dir)
+    })
 }

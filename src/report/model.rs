@@ -32,6 +32,23 @@ pub struct Report {
     pub worst_bearing: String,
     /// Run-dependent fields (wall time, cache use): not covered by byte identity.
     pub timing: Timing,
+    /// What the report covers: the ids of its bearings and conditions (absent in reports
+    /// written before reports were sealed). See [`crate::report::verify`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coverage: Option<Coverage>,
+    /// SHA-256 (hex) of the report's canonical JSON without this field and without `timing`
+    /// ([`crate::report::verify::content_digest`]); `check` refuses a report whose content
+    /// does not match it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub content_digest: Option<String>,
+}
+
+/// The bearings and conditions a report covers, by id, in report order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Coverage {
+    pub bearings: Vec<String>,
+    pub conditions: Vec<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

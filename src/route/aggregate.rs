@@ -470,6 +470,8 @@ pub fn aggregate(
             threads,
             corrupt_cache_entries: stats.corrupt.clone(),
         },
+        coverage: None,
+        content_digest: None,
     })
 }
 

@@ -46,10 +46,19 @@ impl Cache {
     /// Look up a condition id.
     pub fn get(&self, id: &str) -> Lookup {
         let p = self.path_of(id);
-        let bytes = match std::fs::read(&p) {
+        // An entry must be a regular file of bounded size: a FIFO or a device under an
+        // entry's name would block or read forever. Such an entry is skipped (reported as
+        // corrupt and recomputed).
+        let bytes = match crate::input::read_bytes(&p, crate::input::MAX_CACHE_ENTRY_BYTES) {
             Ok(b) => b,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Lookup::Miss,
-            Err(e) => return Lookup::Corrupt(format!("unreadable: {e}")),
+            Err(Error::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
+                return Lookup::Miss
+            }
+            Err(Error::Io { source, .. }) => return Lookup::Corrupt(format!("unreadable: {source}")),
+            Err(Error::Input(v)) => {
+                return Lookup::Corrupt(v.first().map_or_else(String::new, |e| e.message.clone()))
+            }
+            Err(e) => return Lookup::Corrupt(e.to_string()),
         };
         match decode(&bytes) {
             Ok(r) if r.id != id => Lookup::Corrupt(format!("holds condition {}", r.id)),

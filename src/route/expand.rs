@@ -50,6 +50,7 @@
 use super::condition::{Condition, IrregularityInput, JointInput};
 use super::{sha256_hex, RouteInputs};
 use crate::config::route::{CurveHand, RouteSpec};
+use crate::config;
 use crate::error::Error;
 use crate::excitation::polygon::{HarmonicSpec, PolygonGrowth};
 use sha2::{Digest, Sha256};
@@ -193,9 +194,12 @@ pub fn derive_seed(route_seed: u64, seed_index: u32, c: &Condition) -> u64 {
     u64::from_le_bytes(d[..8].try_into().expect("8 bytes"))
 }
 
+/// Most simulated conditions one route may expand to (before removing duplicates).
+pub const MAX_CONDITIONS: usize = 100_000;
+
 /// Expand a loaded route. `window_override` replaces the file's window and settling time (for
-/// quick runs). Fails only on internal inconsistencies: every input was checked by
-/// [`super::load`].
+/// quick runs). Fails on a route that expands to more than [`MAX_CONDITIONS`] and on internal
+/// inconsistencies: every other input was checked by [`super::load`].
 pub fn expand(inputs: &RouteInputs) -> Result<Expansion, Error> {
     let r = &inputs.route.value;
     let sim = &r.simulation;
@@ -206,6 +210,42 @@ pub fn expand(inputs: &RouteInputs) -> Result<Expansion, Error> {
     let mut conditions: Vec<Condition> = Vec::new();
     let mut ids: Vec<String> = Vec::new();
     let mut raw: Vec<(String, Contribution)> = Vec::new();
+    let mut seen: std::collections::HashSet<String> = std::collections::HashSet::new();
+    // Count the conditions before building any (each holds a copy of the components).
+    let per_segment = r.load_states.len() * nodes.len() * n_seeds as usize;
+    let count: usize = r
+        .segments
+        .iter()
+        .map(|seg| {
+            let joints = match &seg.defects {
+                Some(d)
+                    if d.dipped_joints_per_km > 0.0
+                        && d.dipped_joints_per_km * seg.speed_kmh / 3.6 * sim.window_s / 1000.0
+                            < 1.0 =>
+                {
+                    2
+                }
+                _ => 1,
+            };
+            let hands = match (seg.curve_radius_m, seg.curve_hand) {
+                (Some(_), Some(CurveHand::Both)) => 2,
+                _ => 1,
+            };
+            joints * hands * per_segment
+        })
+        .sum();
+    if count > MAX_CONDITIONS {
+        return Err(config::field_error(
+            &inputs.route,
+            "segments",
+            format!("{} segments", r.segments.len()),
+            format!(
+                "the route expands to {count} simulated conditions (segments × load states × \
+                 polygon states × seeds × joint and curve-hand variants), more than the limit of \
+                 {MAX_CONDITIONS}; merge similar segments or use fewer load states or seeds"
+            ),
+        ));
+    }
     for (si, seg) in r.segments.iter().enumerate() {
         let irregularity = match (
             &seg.irregularity.spectrum,
@@ -296,7 +336,7 @@ pub fn expand(inputs: &RouteInputs) -> Result<Expansion, Error> {
                         };
                         c.seed = derive_seed(r.seed, seed_index, &c);
                         let id = c.id();
-                        if !ids.contains(&id) {
+                        if seen.insert(id.clone()) {
                             ids.push(id.clone());
                             conditions.push(c);
                         }

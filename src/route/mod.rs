@@ -101,7 +101,7 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
         };
         let field = format!("segments[{i}].irregularity.{field}");
         let path = PathBuf::from(config::resolve_relative(&reference, &route.source));
-        match std::fs::read(&path) {
+        match crate::input::read_bytes(&path, crate::input::MAX_CSV_BYTES) {
             Ok(bytes) => {
                 // Parse now so that a bad file fails before any simulation.
                 let check = if irr.measured_file.is_some() {
@@ -143,11 +143,24 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
                         &route,
                         &field,
                         &reference,
-                        format!("cannot read {}: {e}", path.display()),
+                        format!(
+                            "cannot read {}: {}",
+                            path.display(),
+                            match &e {
+                                Error::Io { source, .. } => source.to_string(),
+                                Error::Input(v) if !v.is_empty() => v[0].message.clone(),
+                                other => other.to_string(),
+                            }
+                        ),
                     ),
                 );
                 segment_files.push(None);
             }
+        }
+    }
+    if let Ok(v) = &vehicle {
+        for e in curving_errors(&route, &v.value) {
+            absorb(&mut errors, e);
         }
     }
     let (vehicle, bearing, track) = match (vehicle, bearing, track) {
@@ -203,9 +216,73 @@ fn absorb(errors: &mut Vec<InputError>, e: Error) {
     }
 }
 
+/// Largest uncompensated lateral acceleration a vehicle can take in steady curving, m/s²: the
+/// quasi-static overturning limit g·(s/2)/h (s the contact spacing, h the car body's centre of
+/// gravity above the rail head), where the inner wheels unload completely (ΔQ/Q = a·h/(g·s/2)
+/// reaches 1), and at most 0.8·g, the net lateral-to-vertical force ratio ΣY/ΣQ = a/g beyond
+/// which the flanges climb (the Y/Q ≤ 0.8 derailment criterion of EN 14363). Beyond it the
+/// coupled model's static equilibrium has no solution, so it is refused before simulating.
+pub fn max_uncompensated_acceleration(v: &VehicleSpec) -> f64 {
+    use crate::bearing::geometry::G;
+    let overturn = G * 0.5 * v.wheel_rail.contact_spacing_m / v.geometry.car_body_cg_height_m;
+    overturn.min(0.8 * G)
+}
+
+/// Uncompensated lateral acceleration of a steady curve, m/s² (the track-plane component of
+/// the centripetal acceleration minus the cant's share of gravity; negative: cant excess).
+pub fn uncompensated_acceleration(speed_kmh: f64, radius_m: f64, cant_mm: f64, rail_m: f64) -> f64 {
+    use crate::bearing::geometry::G;
+    let v = speed_kmh / 3.6;
+    let phi = (cant_mm * 1e-3 / rail_m).clamp(-1.0, 1.0).asin();
+    v * v / radius_m.abs() * phi.cos() - G * phi.sin()
+}
+
+/// Segments whose curve cannot be run at their speed (see [`max_uncompensated_acceleration`]),
+/// each reported at the segment's `speed_kmh`.
+fn curving_errors(route: &Loaded<RouteSpec>, v: &VehicleSpec) -> Vec<Error> {
+    let limit = max_uncompensated_acceleration(v);
+    let rail = v.wheel_rail.contact_spacing_m;
+    let mut out = Vec::new();
+    if !(limit.is_finite() && limit > 0.0 && rail > 0.0) {
+        return out;
+    }
+    for (i, s) in route.value.segments.iter().enumerate() {
+        let Some(r) = s.curve_radius_m else { continue };
+        let cant = s.cant_mm.unwrap_or(0.0);
+        let a = uncompensated_acceleration(s.speed_kmh, r, cant, rail);
+        if a.abs() > limit {
+            let v_max = {
+                // Speed at which |a| reaches the limit (cant deficiency side).
+                use crate::bearing::geometry::G;
+                let phi = (cant * 1e-3 / rail).clamp(-1.0, 1.0).asin();
+                ((limit + G * phi.sin()) * r.abs() / phi.cos()).max(0.0).sqrt() * 3.6
+            };
+            out.push(config::field_error(
+                route,
+                &format!("segments[{i}].speed_kmh"),
+                crate::error::num(s.speed_kmh),
+                format!(
+                    "uncompensated lateral acceleration {a:.2} m/s² in the {r} m curve with {cant} \
+                     mm cant is beyond what the wheel–rail contact can carry ({limit:.2} m/s² for \
+                     this vehicle: the inner wheels lift off, ΔQ/Q = 1, or the flanges climb, \
+                     Y/Q > 0.8); there is no steady curving equilibrium. At most {v_max:.0} km/h \
+                     in this curve, or a larger radius or more cant",
+                ),
+            ));
+        }
+    }
+    out
+}
+
 /// A component that failed to load: say which route field referred to it.
 fn prefix(e: Error, route: &Loaded<RouteSpec>, field: &str, value: &str) -> Error {
     match e {
+        Error::Io { path, source } => config::field_error(
+            route,
+            field,
+            value,
+            format!("cannot read {}: {source}", path.display()),
+        ),
         Error::Input(v) if v.iter().all(|x| x.file.is_none()) => {
             let msg = v
                 .iter()

@@ -199,7 +199,7 @@ impl ConditionsFile {
 
     /// Read and check a conditions file: kind, schema version, tool version, ids.
     pub fn read(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::input::read_text(path, crate::input::MAX_JSON_BYTES)?;
         Self::parse(&text, path)
     }
 

@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// Read and deserialise a report file. Errors (exit 2) name the file, line and column.
 pub fn read_report(path: &Path) -> Result<Report, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::input::read_text(path, crate::input::MAX_JSON_BYTES)?;
     report_from_str(&text, path)
 }
 
@@ -76,7 +76,11 @@ pub fn report_from_str(text: &str, origin: &Path) -> Result<Report, Error> {
             return Err(e);
         }
     }
-    serde_json::from_str(text).map_err(|e| json_err(e, "not a valid report"))
+    let report: Report =
+        serde_json::from_str(text).map_err(|e| json_err(e, "not a valid report"))?;
+    // A report must be complete and unedited before any rule is evaluated against it.
+    crate::report::verify::verify(&report, origin)?;
+    Ok(report)
 }
 
 /// 1-based line of the first `"key":` in `text`.

@@ -348,9 +348,10 @@ impl Validate for RuleFile {
         if self.rules.is_empty() {
             v.fail("rules", "[]", "a rule file needs at least one rule");
         }
+        let mut seen = std::collections::HashSet::new();
         for (i, r) in self.rules.iter().enumerate() {
             v.nested(format!("rules[{i}]"), |v| r.check(&self.defaults, v));
-            if self.rules[..i].iter().any(|p| p.id == r.id) {
+            if !seen.insert(r.id.as_str()) {
                 v.fail(&format!("rules[{i}].id"), &r.id, "duplicate rule id");
             }
         }
