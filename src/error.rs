@@ -74,14 +74,14 @@ pub fn shown_value(s: &str) -> String {
     crate::table::truncate(s, MAX_SHOWN_VALUE_CHARS)
 }
 
-/// A number for people: at most 17 significant digits, exponent notation outside
-/// [1e-4, 1e15), no "-0". Finite values round-trip.
+/// A number for people: shortest round-trip digits, exponent notation outside [1e-4, 1e7)
+/// (1e11, not 100000000000), no "-0".
 pub fn num(x: f64) -> String {
     if x == 0.0 {
         return "0".into();
     }
     let a = x.abs();
-    if !x.is_finite() || (1e-4..1e15).contains(&a) {
+    if !x.is_finite() || (1e-4..1e7).contains(&a) {
         format!("{x}")
     } else {
         format!("{x:e}")

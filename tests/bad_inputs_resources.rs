@@ -124,7 +124,12 @@ fn a_cache_entry_that_is_not_a_regular_file_is_skipped_and_reported() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("out/report.json")).unwrap())
             .unwrap();
     let corrupt = rep["timing"]["corrupt_cache_entries"].to_string();
-    assert!(corrupt.contains("regular file"), "{corrupt}");
+    assert!(corrupt.contains(&id), "{corrupt}");
+    assert!(
+        r.stderr.contains(&id) && r.stderr.contains("FIFO") && r.stderr.contains("regular file"),
+        "{}",
+        r.stderr
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -638,7 +643,7 @@ fn boundaries_and_ranges() {
         1,
     );
     let p = write_file(dir, "track.yaml", &track);
-    quick(dir, &["track-receptance", "--track", p.to_str().unwrap()]).bad_input(&[
+    quick(dir, &["track-receptance", "--track", p.to_str().unwrap(), "--json"]).bad_input(&[
         "track.yaml:",
         "fastener.vertical.stiffness_n_per_m",
         "1e300",

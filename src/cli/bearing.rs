@@ -120,12 +120,12 @@ pub fn run(a: BearingArgs) -> crate::Result<u8> {
     if !a.no_gravity {
         let s = &loaded.value;
         let weight_kn = 2.0 * s.rollers_per_row as f64 * s.roller_mass_kg * 9.81e-3;
-        let min_kn = 2.5 * weight_kn;
+        let min_kn = 0.5 * weight_kn;
         let total = (a.radial_kn.powi(2) + a.axial_kn.powi(2) + a.longitudinal_kn.powi(2)).sqrt();
         if total < min_kn {
             return Err(crate::InputError::new(format!(
-                "with the rollers' own weight ({:.3} kN for this bearing) the total load must be \
-                 at least {min_kn:.3} kN (2.5 × the weight): below it the ring's position in the \
+                "with the rollers' own weight ({:.4} kN for this bearing) the total load must be \
+                 at least {min_kn:.4} kN (half that weight): below it the ring's position in the \
                  clearance is undetermined; add --no-gravity for a lighter or zero load",
                 weight_kn
             ))
