@@ -27,13 +27,139 @@ pub fn from_str<T: DeserializeOwned>(text: &str, origin: &Path) -> Result<T, Err
         );
     }
     prescan(text, origin)?;
-    serde_yaml::from_str::<T>(text).map_err(|e| {
-        let mut err = InputError::new(clean_message(&e.to_string())).in_file(origin);
-        if let Some(loc) = e.location() {
-            err = err.at(loc.line(), loc.column());
+    serde_yaml::from_str::<T>(text).map_err(|e| Error::Input(all_errors::<T>(text, origin, e)))
+}
+
+fn located(e: &serde_yaml::Error, origin: &Path) -> InputError {
+    let mut err = InputError::new(clean_message(&e.to_string())).in_file(origin);
+    if let Some(loc) = e.location() {
+        err = err.at(loc.line(), loc.column());
+    }
+    err
+}
+
+/// Most problems collected from one file by [`all_errors`].
+const MAX_REPORTED: usize = 50;
+
+/// Every unknown field and type error of `text`, not only the first one serde stops at: each
+/// problem is patched out of a copy of the text (an unknown field's lines removed, a value of
+/// the wrong type replaced by one of the expected type, in place so that line numbers stay) and
+/// the copy deserialised again, until it deserialises, a problem cannot be patched (a missing
+/// field, a syntax error) or [`MAX_REPORTED`] problems are listed. A problem on a line already
+/// patched is a consequence of the patch and is not reported.
+fn all_errors<T: DeserializeOwned>(
+    text: &str,
+    origin: &Path,
+    first: serde_yaml::Error,
+) -> Vec<InputError> {
+    let mut lines: Vec<String> = text.split('\n').map(str::to_string).collect();
+    let mut patched: std::collections::HashSet<usize> = std::collections::HashSet::new();
+    let mut out = Vec::new();
+    let mut err = first;
+    while out.len() < MAX_REPORTED {
+        let Some(loc) = err.location() else {
+            out.push(located(&err, origin));
+            break;
+        };
+        let (line, col) = (loc.line(), loc.column());
+        if err.to_string().contains("missing field") {
+            // Reported at the mapping that lacks it; it cannot be patched, so the list ends.
+            out.push(located(&err, origin));
+            break;
         }
-        Error::from(err)
-    })
+        if patched.contains(&line) || line == 0 || line > lines.len() {
+            break;
+        }
+        out.push(located(&err, origin));
+        let msg = err.to_string();
+        if !patch(&mut lines, line, col, &msg) {
+            break;
+        }
+        patched.insert(line);
+        match serde_yaml::from_str::<T>(&lines.join("\n")) {
+            Ok(_) => break,
+            Err(e) => err = e,
+        }
+    }
+    out
+}
+
+/// Indentation (leading spaces) of a line.
+fn indent(l: &str) -> usize {
+    l.len() - l.trim_start_matches(' ').len()
+}
+
+/// Patch the problem at 1-based `line`, `col` (see [`all_errors`]); false when it cannot be.
+fn patch(lines: &mut [String], line: usize, col: usize, msg: &str) -> bool {
+    let i = line - 1;
+    let l = lines[i].clone();
+    let start = l
+        .char_indices()
+        .nth(col.saturating_sub(1))
+        .map_or(l.len(), |(b, _)| b);
+    let before = &l[..start];
+    if msg.contains("unknown field") {
+        // The key starts the line: drop it and its more indented children.
+        if !before.trim().is_empty() {
+            return false;
+        }
+        let ind = indent(&l);
+        lines[i].clear();
+        for next in lines.iter_mut().skip(i + 1) {
+            if next.trim().is_empty() || indent(next) > ind || next.trim_start().starts_with('#') {
+                next.clear();
+            } else {
+                break;
+            }
+        }
+        return true;
+    }
+    if !(msg.contains("invalid type") || msg.contains("invalid value") || msg.contains("unknown variant")) {
+        return false;
+    }
+    // A value after `key:` on its own line (a flow or multi-line value is not patched).
+    let b = before.trim_end();
+    if !(b.ends_with(':') || b.ends_with(" -") || b == "-") {
+        return false;
+    }
+    let rest = &l[start..];
+    if rest.trim_start().starts_with(['[', '{', '|', '>']) && !rest.contains(['\'', '"']) {
+        // A collection where a scalar was expected: replaced as a whole below when on one line.
+        if rest.matches(['[', '{']).count() != rest.matches([']', '}']).count() {
+            return false;
+        }
+    }
+    let expected = msg.rsplit("expected ").next().unwrap_or("");
+    let placeholder = if let Some(v) = expected.split('`').nth(1).filter(|_| expected.contains("one of")) {
+        v.to_string()
+    } else if ["f64", "f32", "u8", "u16", "u32", "u64", "i32", "i64", "usize", "number", "integer", "float"]
+        .iter()
+        .any(|t| expected.contains(t))
+    {
+        "1".into()
+    } else if expected.contains("bool") {
+        "true".into()
+    } else if expected.contains("string") || expected.contains("char") {
+        "x".into()
+    } else if expected.contains("sequence") {
+        "[]".into()
+    } else if expected.contains("struct") || expected.contains("map") {
+        "{}".into()
+    } else {
+        return false;
+    };
+    let comment = rest.find(" #").map_or("", |k| &rest[k..]);
+    lines[i] = format!("{before}{placeholder}{comment}");
+    // Children of a block value that was replaced.
+    let ind = indent(&l);
+    for next in lines.iter_mut().skip(i + 1) {
+        if !next.trim().is_empty() && indent(next) > ind {
+            next.clear();
+        } else {
+            break;
+        }
+    }
+    true
 }
 
 /// Core-schema tags (`!!str` …), the only ones accepted: a custom tag would be ignored by the
@@ -349,6 +475,37 @@ mod tests {
         assert_eq!(l.locate("material.e_gpa"), Some((7, 10)));
         // Unknown leaf falls back to its parent.
         assert_eq!(l.locate("material.nothing").map(|x| x.0), Some(7));
+    }
+
+    #[test]
+    fn every_unknown_field_and_type_error_is_reported() {
+        #[derive(serde::Deserialize, Debug)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct Inner {
+            k: f64,
+        }
+        #[derive(serde::Deserialize, Debug)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct T {
+            a: f64,
+            b: u32,
+            inner: Inner,
+            name: String,
+        }
+        let text = "a: abc\nbogus: 1\nb: -3\ninner:\n  k: [1]\n  extra:\n    deep: 2\nname: n\n";
+        let e = from_str::<T>(text, Path::new("t.yaml")).unwrap_err().to_string();
+        let lines: Vec<&str> = e.lines().collect();
+        assert_eq!(lines.len(), 5, "{e}");
+        assert!(lines[0].starts_with("t.yaml:1:4:") && lines[0].contains("invalid type"), "{e}");
+        assert!(lines[1].starts_with("t.yaml:2:1:") && lines[1].contains("`bogus`"), "{e}");
+        assert!(lines[2].starts_with("t.yaml:3:4:"), "{e}");
+        assert!(lines[3].starts_with("t.yaml:5:6:"), "{e}");
+        assert!(lines[4].starts_with("t.yaml:6:3:") && lines[4].contains("`extra`"), "{e}");
+        // A missing field ends the list (it cannot be patched).
+        let e = from_str::<T>("a: x\nb: 1\n", Path::new("t.yaml")).unwrap_err().to_string();
+        assert!(e.contains("invalid type") && e.contains("missing field"), "{e}");
     }
 
     #[test]
