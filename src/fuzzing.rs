@@ -300,7 +300,11 @@ pub fn numeric_csv_extremes(data: &[u8]) {
     }
     let counted = count_cycles(x, Method::Astm, ResiduePolicy::Half);
     assert!(
-        counted.sink.0.iter().all(|c| c.range().is_finite() && c.mean().is_finite()),
+        counted
+            .sink
+            .0
+            .iter()
+            .all(|c| c.range().is_finite() && c.mean().is_finite()),
         "an accepted series gave a non-finite cycle"
     );
     let ex = Exceedance::from_cycles(&counted.sink.0);
@@ -312,7 +316,7 @@ pub fn numeric_csv_extremes(data: &[u8]) {
         (Some(span * 1e-9), None),
         (Some(f64::MIN_POSITIVE), None),
     ] {
-        if w.is_some_and(|w| !(w > 0.0)) {
+        if w.is_some_and(|w| w.is_nan() || w <= 0.0) {
             continue;
         }
         if let Ok(Some((ra, ma))) = crate::cli::rainflow::binning_axes(lo, hi, w, n) {

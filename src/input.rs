@@ -91,12 +91,11 @@ fn kind_of(meta: &std::fs::Metadata) -> &'static str {
 pub fn check_regular(path: &Path, limit: u64) -> Result<u64, Error> {
     let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
     if !meta.is_file() {
-        return Err(InputError::new(format!(
-            "is {}; expected a regular file",
-            kind_of(&meta)
-        ))
-        .in_file(path)
-        .into());
+        return Err(
+            InputError::new(format!("is {}; expected a regular file", kind_of(&meta)))
+                .in_file(path)
+                .into(),
+        );
     }
     if meta.len() > limit {
         return Err(too_large(path, meta.len(), limit));
@@ -139,10 +138,7 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String, Error> {
 pub fn line_col(bytes: &[u8], at: usize) -> (usize, usize) {
     let head = &bytes[..at.min(bytes.len())];
     let line = head.iter().filter(|&&b| b == b'\n').count() + 1;
-    let start = head
-        .iter()
-        .rposition(|&b| b == b'\n')
-        .map_or(0, |i| i + 1);
+    let start = head.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let col = String::from_utf8_lossy(&head[start..]).chars().count() + 1;
     (line, col)
 }
@@ -250,7 +246,10 @@ mod tests {
         let e = text_from_bytes(b"a: 1\nb: x\0y\n".to_vec(), p).unwrap_err();
         assert!(e.to_string().starts_with("t.yaml:2:5: NUL"), "{e}");
         let e = text_from_bytes(b"a: 1\n\nc: \xff\n".to_vec(), p).unwrap_err();
-        assert!(e.to_string().starts_with("t.yaml:3:4: not valid UTF-8"), "{e}");
+        assert!(
+            e.to_string().starts_with("t.yaml:3:4: not valid UTF-8"),
+            "{e}"
+        );
         assert_eq!(
             text_from_bytes(b"\xEF\xBB\xBFa: 1\n".to_vec(), p).unwrap(),
             "a: 1\n"

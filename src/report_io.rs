@@ -105,7 +105,10 @@ pub fn is_abandoned(name: &str, modified: Option<std::time::SystemTime>) -> bool
         return false;
     }
     let mut parts = name[i + 5..].split('.');
-    let (host, pid) = (parts.next(), parts.next().and_then(|p| p.parse::<u32>().ok()));
+    let (host, pid) = (
+        parts.next(),
+        parts.next().and_then(|p| p.parse::<u32>().ok()),
+    );
     if let (Some(h), Some(pid)) = (host, pid) {
         if h == host_tag() && Path::new("/proc/self").exists() {
             return pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists();

@@ -179,11 +179,11 @@ pub fn parse_numeric_csv(text: &str, origin: &Path) -> Result<NumericTable, Erro
         body.push('\n');
     }
     let Some((_, header_names)) = header else {
-        return Err(
-            InputError::new("the file has only comments or blank lines; expected a header row")
-                .in_file(path)
-                .into(),
-        );
+        return Err(InputError::new(
+            "the file has only comments or blank lines; expected a header row",
+        )
+        .in_file(path)
+        .into());
     };
     if lines.is_empty() {
         return Err(InputError::new("the file has a header but no data rows")
@@ -200,10 +200,18 @@ pub fn parse_numeric_csv(text: &str, origin: &Path) -> Result<NumericTable, Erro
             // polars' own wording (with hints about its options) is not for users: keep its
             // first sentence only.
             let msg = e.to_string();
-            let first = msg.split(['\n', ';']).next().unwrap_or("").trim().to_string();
+            let first = msg
+                .split(['\n', ';'])
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_string();
             Error::from(
-                InputError::new(format!("not a readable CSV table: {}", truncate(&first, 200)))
-                    .in_file(path),
+                InputError::new(format!(
+                    "not a readable CSV table: {}",
+                    truncate(&first, 200)
+                ))
+                .in_file(path),
             )
         })?;
     if df.height() != lines.len() || df.width() != header_names.len() {

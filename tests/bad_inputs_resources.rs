@@ -90,7 +90,13 @@ fn files_beyond_the_size_limit_are_refused_with_the_figures() {
     let p = write_file(dir, "big.yaml", &big);
     let r = quick(
         dir,
-        &["bearing", "--bearing", p.to_str().unwrap(), "--radial-kn", "40"],
+        &[
+            "bearing",
+            "--bearing",
+            p.to_str().unwrap(),
+            "--radial-kn",
+            "40",
+        ],
     );
     r.bad_input(&["big.yaml", "17.0 MiB", "limit of 16.0 MiB"]);
 }
@@ -116,7 +122,16 @@ fn a_cache_entry_that_is_not_a_regular_file_is_skipped_and_reported() {
     fifo(&cache, &format!("{id}.json"));
     let r = timed(
         dir,
-        &["run", f, "--cache-dir", "cache", "--out", "out", "--threads", "1"],
+        &[
+            "run",
+            f,
+            "--cache-dir",
+            "cache",
+            "--out",
+            "out",
+            "--threads",
+            "1",
+        ],
         Duration::from_secs(600),
     );
     assert_eq!(r.code, 0, "stderr {}", r.stderr);
@@ -141,7 +156,9 @@ fn load_series(dir: &Path) -> String {
         let x = ((i as f64) * 0.7).sin() * 1e4 + (i % 7) as f64 * 300.0;
         s.push_str(&format!("{i},{x}\n"));
     }
-    write_file(dir, "load.csv", &s).to_string_lossy().into_owned()
+    write_file(dir, "load.csv", &s)
+        .to_string_lossy()
+        .into_owned()
 }
 
 #[test]
@@ -167,7 +184,15 @@ fn histogram_sizes_beyond_the_budget_are_refused() {
     // Within the budget it works, and says 0 cells outside.
     let r = quick(
         dir,
-        &["rainflow", &f, "--column", "load_n", "--bin-width", "10", "--json"],
+        &[
+            "rainflow",
+            &f,
+            "--column",
+            "load_n",
+            "--bin-width",
+            "10",
+            "--json",
+        ],
     );
     let v = r.json();
     assert_eq!(v["binning"]["outside"], 0.0);
@@ -193,7 +218,13 @@ fn deeply_nested_yaml_is_refused_at_once() {
         let p = write_file(dir, name, &text);
         let r = timed(
             dir,
-            &["bearing", "--bearing", p.to_str().unwrap(), "--radial-kn", "1"],
+            &[
+                "bearing",
+                "--bearing",
+                p.to_str().unwrap(),
+                "--radial-kn",
+                "1",
+            ],
             Duration::from_secs(5),
         );
         r.bad_input(&[name, "nesting deeper than 64 levels"]);
@@ -481,11 +512,8 @@ fn incomplete_inconsistent_or_edited_reports_are_refused() {
         r.bad_input(&["bearings[3].l10_km", "finite number > 0"]);
     }
     // An edited value with the seal intact.
-    check(
-        dir,
-        &edit(&|v| v["bearings"][0]["l10_km"] = 9.9e9.into()),
-    )
-    .bad_input(&["content_digest", "edited"]);
+    check(dir, &edit(&|v| v["bearings"][0]["l10_km"] = 9.9e9.into()))
+        .bad_input(&["content_digest", "edited"]);
     // Timing may differ (it is excluded from the digest).
     let r = check(dir, &edit(&|v| v["timing"]["wall_time_s"] = 123.0.into()));
     assert_ne!(r.code, 2, "{}", r.stderr);
@@ -512,7 +540,9 @@ fn bad_output_folders_and_route_names_are_refused_before_simulating() {
     let r = quick(dir, &["run", p, "--no-cache", "--out", "afile/sub"]);
     r.bad_input(&["--out", "afile/sub", "cannot create"]);
     for name in ["..", ".", ".hidden", "a/b", "../up"] {
-        let text = route.yaml().replace("name: small", &format!("name: {name:?}"));
+        let text = route
+            .yaml()
+            .replace("name: small", &format!("name: {name:?}"));
         let f = write_file(dir, "named.yaml", &text);
         let r = quick(dir, &["run", f.to_str().unwrap(), "--dry-run"]);
         r.bad_input(&["named.yaml:1:", "`name`", "report folder"]);
@@ -532,7 +562,13 @@ fn yaml_problems_are_located() {
         std::fs::write(&p, text).unwrap();
         quick(
             dir,
-            &["bearing", "--bearing", p.to_str().unwrap(), "--radial-kn", "40"],
+            &[
+                "bearing",
+                "--bearing",
+                p.to_str().unwrap(),
+                "--radial-kn",
+                "40",
+            ],
         )
     };
     let lines = base.lines().count();
@@ -548,10 +584,8 @@ fn yaml_problems_are_located() {
     bearing("nul.yaml", &nul).bad_input(&[&format!("nul.yaml:{}:4", lines + 1), "NUL byte"]);
     let mut bad = base.clone().into_bytes();
     bad.extend_from_slice(b"# caf\xe9\n");
-    bearing("latin1.yaml", &bad).bad_input(&[
-        &format!("latin1.yaml:{}:6", lines + 1),
-        "not valid UTF-8",
-    ]);
+    bearing("latin1.yaml", &bad)
+        .bad_input(&[&format!("latin1.yaml:{}:6", lines + 1), "not valid UTF-8"]);
     // A byte-order mark is accepted.
     let mut bom = b"\xEF\xBB\xBF".to_vec();
     bom.extend_from_slice(base.as_bytes());
@@ -580,7 +614,13 @@ fn csv_problems_are_located_without_library_internals() {
         let p = write_file(dir, name, text);
         quick(
             dir,
-            &["rainflow", p.to_str().unwrap(), "--column", "load_n", "--json"],
+            &[
+                "rainflow",
+                p.to_str().unwrap(),
+                "--column",
+                "load_n",
+                "--json",
+            ],
         )
     };
     // The cell's real line (comments counted) and column.
@@ -619,7 +659,10 @@ fn boundaries_and_ranges() {
     let dir = d.path();
     // Zero load is a valid load without gravity (every roller unloaded); with gravity a load
     // below a few times the rollers' weight is refused with the figure, not a solver failure.
-    let r = quick(dir, &["bearing", "--radial-kn", "0", "--no-gravity", "--json"]);
+    let r = quick(
+        dir,
+        &["bearing", "--radial-kn", "0", "--no-gravity", "--json"],
+    );
     let v = r.json();
     assert_eq!(v["q_max_n"], 0.0, "{v}");
     let r = quick(dir, &["bearing", "--radial-kn", "0"]);
@@ -643,14 +686,22 @@ fn boundaries_and_ranges() {
         1,
     );
     let p = write_file(dir, "track.yaml", &track);
-    quick(dir, &["track-receptance", "--track", p.to_str().unwrap(), "--json"]).bad_input(&[
+    quick(
+        dir,
+        &["track-receptance", "--track", p.to_str().unwrap(), "--json"],
+    )
+    .bad_input(&[
         "track.yaml:",
         "fastener.vertical.stiffness_n_per_m",
         "1e300",
         "(0, 1e11]",
     ]);
     // An invalid --component is refused even without --against.
-    let prof = write_file(dir, "prof.csv", "distance_m,vertical_mm\n0,0\n1,1\n2,0\n3,1\n");
+    let prof = write_file(
+        dir,
+        "prof.csv",
+        "distance_m,vertical_mm\n0,0\n1,1\n2,0\n3,1\n",
+    );
     quick(
         dir,
         &[

@@ -35,10 +35,13 @@ pub struct ExceedanceArgs {
 
 /// The first cell of a CSV text that is not a finite number or text (inf, NaN).
 fn first_nonfinite_cell(csv: &str) -> Option<String> {
-    csv.lines().skip(1).flat_map(|l| l.split(',')).find_map(|c| {
-        let lc = c.to_ascii_lowercase();
-        (lc.contains("inf") || lc.contains("nan")).then(|| c.to_string())
-    })
+    csv.lines()
+        .skip(1)
+        .flat_map(|l| l.split(','))
+        .find_map(|c| {
+            let lc = c.to_ascii_lowercase();
+            (lc.contains("inf") || lc.contains("nan")).then(|| c.to_string())
+        })
 }
 
 pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
@@ -105,7 +108,11 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
                         crate::error::num(d)
                     ))
                     .field("--extrapolate-km / --per-km")
-                    .value(format!("{} / {}", crate::error::num(d), crate::error::num(k)))
+                    .value(format!(
+                        "{} / {}",
+                        crate::error::num(d),
+                        crate::error::num(k)
+                    ))
                     .into());
                 }
                 let _ = writeln!(
@@ -157,16 +164,19 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
         let mut e = InputError::new(format!(
             "the output would hold a non-finite number ({bad}); the scale factors are out of \
              the float range: cycles/K = {}, cycles·D/K = {}",
-            a.per_km.map_or("-".into(), |k| crate::error::num(total / k)),
+            a.per_km
+                .map_or("-".into(), |k| crate::error::num(total / k)),
             match (a.per_km, a.extrapolate_km) {
                 (Some(k), Some(d)) => crate::error::num(total * d / k),
                 _ => "-".into(),
             }
         ));
         e = match (a.per_km, a.extrapolate_km) {
-            (Some(k), Some(d)) => e
-                .field("--extrapolate-km / --per-km")
-                .value(format!("{} / {}", crate::error::num(d), crate::error::num(k))),
+            (Some(k), Some(d)) => e.field("--extrapolate-km / --per-km").value(format!(
+                "{} / {}",
+                crate::error::num(d),
+                crate::error::num(k)
+            )),
             (Some(k), None) => e.field("--per-km").value(crate::error::num(k)),
             _ => e.in_file(&a.file),
         };

@@ -169,9 +169,10 @@ pub(crate) fn binning_axes(
                 .into());
             }
             let cells = nr * nm;
-            if let Err(why) =
-                crate::input::check_budget(cells * 8.0, &format!("the {nr} × {nm} range–mean matrix"))
-            {
+            if let Err(why) = crate::input::check_budget(
+                cells * 8.0,
+                &format!("the {nr} × {nm} range–mean matrix"),
+            ) {
                 return Err(InputError::new(format!(
                     "{why}; choose a width of at least {} (series span {})",
                     crate::error::num(min_width(hi - lo)),
@@ -200,10 +201,13 @@ pub(crate) fn binning_axes(
         }
         (None, Some(n)) => {
             let nf = n as f64;
-            if let Err(why) =
-                crate::input::check_budget(nf * nf * 8.0, &format!("the {n} × {n} range–mean matrix"))
-            {
-                let max = ((crate::input::MEMORY_BUDGET_BYTES / 8) as f64).sqrt().floor();
+            if let Err(why) = crate::input::check_budget(
+                nf * nf * 8.0,
+                &format!("the {n} × {n} range–mean matrix"),
+            ) {
+                let max = ((crate::input::MEMORY_BUDGET_BYTES / 8) as f64)
+                    .sqrt()
+                    .floor();
                 return Err(InputError::new(format!("{why}; at most {max} bins fit"))
                     .field("--bins")
                     .value(n)

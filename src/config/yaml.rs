@@ -114,7 +114,10 @@ fn patch(lines: &mut [String], line: usize, col: usize, msg: &str) -> bool {
         }
         return true;
     }
-    if !(msg.contains("invalid type") || msg.contains("invalid value") || msg.contains("unknown variant")) {
+    if !(msg.contains("invalid type")
+        || msg.contains("invalid value")
+        || msg.contains("unknown variant"))
+    {
         return false;
     }
     // A value after `key:` on its own line (a flow or multi-line value is not patched).
@@ -130,11 +133,18 @@ fn patch(lines: &mut [String], line: usize, col: usize, msg: &str) -> bool {
         }
     }
     let expected = msg.rsplit("expected ").next().unwrap_or("");
-    let placeholder = if let Some(v) = expected.split('`').nth(1).filter(|_| expected.contains("one of")) {
+    let placeholder = if let Some(v) = expected
+        .split('`')
+        .nth(1)
+        .filter(|_| expected.contains("one of"))
+    {
         v.to_string()
-    } else if ["f64", "f32", "u8", "u16", "u32", "u64", "i32", "i64", "usize", "number", "integer", "float"]
-        .iter()
-        .any(|t| expected.contains(t))
+    } else if [
+        "f64", "f32", "u8", "u16", "u32", "u64", "i32", "i64", "usize", "number", "integer",
+        "float",
+    ]
+    .iter()
+    .any(|t| expected.contains(t))
     {
         "1".into()
     } else if expected.contains("bool") {
@@ -164,7 +174,9 @@ fn patch(lines: &mut [String], line: usize, col: usize, msg: &str) -> bool {
 
 /// Core-schema tags (`!!str` …), the only ones accepted: a custom tag would be ignored by the
 /// deserialiser, so a file relying on one would be read as something else than meant.
-const CORE_TAGS: [&str; 8] = ["str", "int", "float", "bool", "null", "map", "seq", "binary"];
+const CORE_TAGS: [&str; 8] = [
+    "str", "int", "float", "bool", "null", "map", "seq", "binary",
+];
 
 /// One pass over the YAML events, before deserialising: nesting depth, duplicate keys and
 /// tags, each reported at its line. Stops at the first problem, so that its cost is bounded by
@@ -253,7 +265,9 @@ pub fn prescan(text: &str, origin: &Path) -> Result<(), Error> {
                 if stack.len() >= max {
                     return Err(at(
                         &mark,
-                        format!("nesting deeper than {max} levels; the input files nest a few levels"),
+                        format!(
+                            "nesting deeper than {max} levels; the input files nest a few levels"
+                        ),
                     ));
                 }
                 stack.push(if matches!(ev, Event::MappingStart(..)) {
@@ -317,7 +331,9 @@ fn flow_depth_exceeded(text: &str, max: usize) -> Option<(usize, usize)> {
         }
         match ch {
             '#' if matches!(before, ' ' | '\t' | '\n') => comment = true,
-            '"' | '\'' if depth > 0 || matches!(prev, None | Some(':' | '-' | '?' | ',' | '[' | '{')) => {
+            '"' | '\''
+                if depth > 0 || matches!(prev, None | Some(':' | '-' | '?' | ',' | '[' | '{')) =>
+            {
                 quote = Some(ch)
             }
             '[' | '{' if depth > 0 || matches!(prev, None | Some(':' | '-' | '?')) => {
@@ -495,17 +511,33 @@ mod tests {
             name: String,
         }
         let text = "a: abc\nbogus: 1\nb: -3\ninner:\n  k: [1]\n  extra:\n    deep: 2\nname: n\n";
-        let e = from_str::<T>(text, Path::new("t.yaml")).unwrap_err().to_string();
+        let e = from_str::<T>(text, Path::new("t.yaml"))
+            .unwrap_err()
+            .to_string();
         let lines: Vec<&str> = e.lines().collect();
         assert_eq!(lines.len(), 5, "{e}");
-        assert!(lines[0].starts_with("t.yaml:1:4:") && lines[0].contains("invalid type"), "{e}");
-        assert!(lines[1].starts_with("t.yaml:2:1:") && lines[1].contains("`bogus`"), "{e}");
+        assert!(
+            lines[0].starts_with("t.yaml:1:4:") && lines[0].contains("invalid type"),
+            "{e}"
+        );
+        assert!(
+            lines[1].starts_with("t.yaml:2:1:") && lines[1].contains("`bogus`"),
+            "{e}"
+        );
         assert!(lines[2].starts_with("t.yaml:3:4:"), "{e}");
         assert!(lines[3].starts_with("t.yaml:5:6:"), "{e}");
-        assert!(lines[4].starts_with("t.yaml:6:3:") && lines[4].contains("`extra`"), "{e}");
+        assert!(
+            lines[4].starts_with("t.yaml:6:3:") && lines[4].contains("`extra`"),
+            "{e}"
+        );
         // A missing field ends the list (it cannot be patched).
-        let e = from_str::<T>("a: x\nb: 1\n", Path::new("t.yaml")).unwrap_err().to_string();
-        assert!(e.contains("invalid type") && e.contains("missing field"), "{e}");
+        let e = from_str::<T>("a: x\nb: 1\n", Path::new("t.yaml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("invalid type") && e.contains("missing field"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -519,10 +551,17 @@ mod tests {
         assert_eq!(flow_depth_exceeded(&ok.repeat(100), 2), None);
         assert_eq!(flow_depth_exceeded("a: [[[1]]]", 2), Some((1, 6)));
         let e = from_str::<serde_yaml::Value>(&deep, Path::new("d.yaml")).unwrap_err();
-        assert!(e.to_string().contains("d.yaml:1:71: nesting deeper than 64"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("d.yaml:1:71: nesting deeper than 64"),
+            "{e}"
+        );
         let dup = from_str::<serde_yaml::Value>("a: 1\nb: 2\na: 3\n", Path::new("d.yaml"));
         let e = dup.unwrap_err().to_string();
-        assert!(e.starts_with("d.yaml:3:1: duplicate key `a` (first at line 1)"), "{e}");
+        assert!(
+            e.starts_with("d.yaml:3:1: duplicate key `a` (first at line 1)"),
+            "{e}"
+        );
         let e = from_str::<serde_yaml::Value>("a: !x 1\n", Path::new("d.yaml")).unwrap_err();
         assert!(e.to_string().contains("unknown YAML tag `!x`"), "{e}");
         assert!(from_str::<serde_yaml::Value>("a: !!str 1\n", Path::new("d.yaml")).is_ok());

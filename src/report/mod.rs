@@ -29,7 +29,8 @@ pub fn write_all(r: &Report, dir: &std::path::Path) -> crate::Result<()> {
     let r = &sealed;
     crate::report_io::write_folder(dir, |dir| {
         use crate::report_io::write_atomic;
-        let json = serde_json::to_string_pretty(r).map_err(|e| crate::Error::Other(e.to_string()))?;
+        let json =
+            serde_json::to_string_pretty(r).map_err(|e| crate::Error::Other(e.to_string()))?;
         write_atomic(&dir.join("report.json"), format!("{json}\n").as_bytes())?;
         write_atomic(&dir.join("report.md"), markdown::render(r).as_bytes())?;
         write_atomic(&dir.join("report.html"), html::render(r).as_bytes())?;

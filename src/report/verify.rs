@@ -184,7 +184,10 @@ pub fn verify(r: &Report, origin: &Path) -> Result<(), Error> {
             ("p_eq_n", b.p_eq_n),
             ("peak_outer_contact_load_n", b.peak_outer_contact_load_n),
             ("peak_contact_stress_mpa", b.peak_contact_stress_mpa),
-            ("damage_per_reprofiling_cycle", b.damage_per_reprofiling_cycle),
+            (
+                "damage_per_reprofiling_cycle",
+                b.damage_per_reprofiling_cycle,
+            ),
             ("a_iso", b.a_iso),
         ] {
             if !(x.is_finite() && x >= 0.0) {
@@ -297,7 +300,8 @@ mod tests {
         seal(&mut r);
         assert_eq!(errors(&r), "");
         // The digest survives a JSON round trip.
-        let back: Report = serde_json::from_str(&serde_json::to_string_pretty(&r).unwrap()).unwrap();
+        let back: Report =
+            serde_json::from_str(&serde_json::to_string_pretty(&r).unwrap()).unwrap();
         assert_eq!(errors(&back), "");
         // Timing is not covered.
         let mut t = r.clone();
@@ -318,7 +322,10 @@ mod tests {
         r.bearings.truncate(3);
         r.worst_bearing = "axlebox2_right".into();
         let e = errors(&r);
-        assert!(e.contains("incomplete") && e.contains("axlebox4_right"), "{e}");
+        assert!(
+            e.contains("incomplete") && e.contains("axlebox4_right"),
+            "{e}"
+        );
         let mut r = sample_report();
         r.bearings[1].id = r.bearings[0].id.clone();
         assert!(errors(&r).contains("repeated bearing id"));

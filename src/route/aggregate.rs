@@ -387,17 +387,19 @@ pub fn aggregate(
         .min_by(|a, b| a.l10_km.total_cmp(&b.l10_km))
         .map(|b| b.id.clone())
         .unwrap_or_default();
-    // One entry per unique condition.
+    // One entry per unique condition. The contributions grouped by condition once (a filter
+    // per condition would be quadratic in the number of conditions).
+    let mut by_condition: Vec<Vec<&crate::route::expand::Contribution>> =
+        vec![Vec::new(); exp.conditions.len()];
+    for x in &exp.contributions {
+        by_condition[x.condition].push(x);
+    }
     let conditions: Vec<ConditionInfo> = exp
         .conditions
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            let contrib: Vec<_> = exp
-                .contributions
-                .iter()
-                .filter(|x| x.condition == i)
-                .collect();
+            let contrib = &by_condition[i];
             let mut segs: Vec<usize> = contrib.iter().map(|x| x.segment).collect();
             segs.sort_unstable();
             segs.dedup();

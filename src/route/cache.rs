@@ -54,7 +54,9 @@ impl Cache {
             Err(Error::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound => {
                 return Lookup::Miss
             }
-            Err(Error::Io { source, .. }) => return Lookup::Corrupt(format!("unreadable: {source}")),
+            Err(Error::Io { source, .. }) => {
+                return Lookup::Corrupt(format!("unreadable: {source}"))
+            }
             Err(Error::Input(v)) => {
                 return Lookup::Corrupt(v.first().map_or_else(String::new, |e| e.message.clone()))
             }

@@ -49,8 +49,8 @@
 
 use super::condition::{Condition, IrregularityInput, JointInput};
 use super::{sha256_hex, RouteInputs};
-use crate::config::route::{CurveHand, RouteSpec};
 use crate::config;
+use crate::config::route::{CurveHand, RouteSpec};
 use crate::error::Error;
 use crate::excitation::polygon::{HarmonicSpec, PolygonGrowth};
 use sha2::{Digest, Sha256};

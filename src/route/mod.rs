@@ -255,7 +255,10 @@ fn curving_errors(route: &Loaded<RouteSpec>, v: &VehicleSpec) -> Vec<Error> {
                 // Speed at which |a| reaches the limit (cant deficiency side).
                 use crate::bearing::geometry::G;
                 let phi = (cant * 1e-3 / rail).clamp(-1.0, 1.0).asin();
-                ((limit + G * phi.sin()) * r.abs() / phi.cos()).max(0.0).sqrt() * 3.6
+                ((limit + G * phi.sin()) * r.abs() / phi.cos())
+                    .max(0.0)
+                    .sqrt()
+                    * 3.6
             };
             out.push(config::field_error(
                 route,
