@@ -52,7 +52,7 @@ pub fn check_budget(bytes: f64, what: &str) -> Result<(), String> {
         let need = if bytes.is_finite() && bytes < u64::MAX as f64 {
             bytes_text(bytes as u64)
         } else {
-            format!("{bytes:e} bytes")
+            format!("{bytes:.2e} bytes")
         };
         Err(format!(
             "{what} would need {need}, beyond the memory budget of {}",

@@ -171,7 +171,11 @@ pub(crate) fn binning_axes(
             let cells = nr * nm;
             if let Err(why) = crate::input::check_budget(
                 cells * 8.0,
-                &format!("the {nr} × {nm} range–mean matrix"),
+                &format!(
+                    "the {} × {} range–mean matrix",
+                    crate::error::num(nr),
+                    crate::error::num(nm)
+                ),
             ) {
                 return Err(InputError::new(format!(
                     "{why}; choose a width of at least {} (series span {})",
