@@ -31,8 +31,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
     })
 }
 
-/// Check before any work that `dir` can take output: it is a directory or can be created as
-/// one, and a file can be created in it. `flag` names the option in the message (`--out`).
+/// Check before any work that `dir` can take output: it is a directory, or its nearest existing
+/// ancestor is one (so that it can be created), and a file can be created there. Nothing is
+/// created (a failing run leaves no empty folder). `flag` names the option in the message.
 pub fn check_output_dir(dir: &Path, flag: &str) -> crate::Result<()> {
     let err = |why: String| -> Error {
         crate::InputError::new(why)
@@ -47,13 +48,28 @@ pub fn check_output_dir(dir: &Path, flag: &str) -> crate::Result<()> {
             ));
         }
     }
-    std::fs::create_dir_all(dir).map_err(|e| err(format!("cannot create the directory: {e}")))?;
-    let probe = dir.join(temp_name("probe"));
+    let mut existing = dir;
+    while !existing.exists() {
+        existing = match existing.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        if existing == Path::new(".") {
+            break;
+        }
+    }
+    if !existing.is_dir() {
+        return Err(err(format!(
+            "cannot create the directory: {} is not a directory",
+            existing.display()
+        )));
+    }
+    let probe = existing.join(temp_name("probe"));
     std::fs::OpenOptions::new()
         .write(true)
         .create_new(true)
         .open(&probe)
-        .map_err(|e| err(format!("cannot write into the directory: {e}")))?;
+        .map_err(|e| err(format!("cannot write into {}: {e}", existing.display())))?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
 }
@@ -257,6 +273,10 @@ mod tests {
         let e = check_output_dir(&f, "--out").unwrap_err().to_string();
         assert!(e.contains("--out") && e.contains("not a directory"), "{e}");
         check_output_dir(&dir.path().join("new/sub"), "--out").unwrap();
-        assert!(dir.path().join("new/sub").is_dir());
+        assert!(!dir.path().join("new").exists(), "nothing is created");
+        let e = check_output_dir(&f.join("sub"), "--out")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cannot create"), "{e}");
     }
 }
