@@ -114,6 +114,8 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
     });
     cli.finish()?;
     let loaded = config::load::<CaseSpec>("case", &a.case)?;
+    // Before any simulation: an unusable output folder is found now, not after the run.
+    crate::report_io::check_output_dir(&a.out, "--out")?;
     let case = &loaded.value;
     let vehicle =
         config::load_referenced::<VehicleSpec, _>("vehicle", &case.vehicle, &loaded, "vehicle")?
