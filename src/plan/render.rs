@@ -1,9 +1,10 @@
-//! Readable forms of a maintenance plan: `plan.md`, `plan.html` (inline SVG: lives and rule
-//! margins against the interval) and the `plan.csv` / `plan.parquet` table. All deterministic
-//! apart from the timing line.
+//! Readable forms of a maintenance plan: `plan.md`, `plan.html` (inline SVG drawn by `plotters`:
+//! lives and rule margins against the interval, the recommended interval marked) and the
+//! `plan.csv` / `plan.parquet` table. All deterministic apart from the timing line.
 
 use super::Plan;
-use crate::report::html::{esc, line_plot, Series};
+use crate::report::html::esc;
+use crate::report::plot::{self, Axis, Line, Mark, Ref, Scale, Stroke};
 use crate::report::tables::Table;
 use crate::report_io::write_atomic;
 use std::fmt::Write as _;
@@ -138,75 +139,100 @@ pub fn html(p: &Plan) -> String {
             .map(|r| (r.interval_km / 1e3, f(r)))
             .collect()
     };
-    let lives = [
-        Series {
-            name: "worst L10 (raceway method)".into(),
-            points: pts(&|r| r.worst_l10_km / 1e6),
-            dashed: false,
-        },
-        Series {
-            name: format!(
+    let marker = || -> Vec<Ref> {
+        p.recommended_interval_km
+            .map(|km| {
+                Ref::X(
+                    km / 1e3,
+                    format!("recommended interval {} km", plot::fmt_tick(km)),
+                )
+            })
+            .into_iter()
+            .collect()
+    };
+    let lives = vec![
+        Line::new(
+            "worst L10 (raceway method)",
+            pts(&|r| r.worst_l10_km / 1e6),
+            0,
+        )
+        .mark(Mark::Circle),
+        Line::new(
+            format!(
                 "replacement point L_nm ({} %)",
                 p.replacement_reliability_pct
             ),
-            points: pts(&|r| r.replacement_km / 1e6),
-            dashed: false,
-        },
-        Series {
-            name: "worst ISO 281 L10 (P_eq)".into(),
-            points: pts(&|r| r.worst_l10_iso281_km / 1e6),
-            dashed: true,
-        },
+            pts(&|r| r.replacement_km / 1e6),
+            1,
+        )
+        .mark(Mark::Cross),
+        Line::new(
+            "worst ISO 281 L10 (P_eq)",
+            pts(&|r| r.worst_l10_iso281_km / 1e6),
+            2,
+        )
+        .stroke(Stroke::Dashed)
+        .mark(Mark::Circle),
     ];
+    let scale = Scale::auto(lives.iter().flat_map(|l| l.points.iter().map(|q| q.1)), 1.0);
     let _ = write!(
         body,
-        "<h2>Bearing life against the reprofiling interval</h2><figure id=\"plot-life\">{}</figure>",
-        line_plot(
+        "<h2>Bearing life against the reprofiling interval</h2>{}",
+        plot::line_plot(
             "Worst-bearing life against the reprofiling interval",
-            "reprofiling interval, 1000 km",
-            "life, million km",
+            &Axis::linear("reprofiling interval, 1000 km"),
+            &Axis::linear("life, million km").with_scale(scale),
             &lives,
-            false
+            &marker(),
         )
+        .html("plot-life")
     );
     let ids: Vec<String> = p
         .intervals
         .first()
         .map(|r| r.rules.iter().map(|x| x.rule_id.clone()).collect())
         .unwrap_or_default();
-    let margins: Vec<Series> = ids
+    let margins: Vec<Line> = ids
         .iter()
         .enumerate()
-        .map(|(k, id)| Series {
-            name: id.clone(),
-            points: p
-                .intervals
-                .iter()
-                .filter_map(|r| {
-                    r.rules
-                        .get(k)
-                        .and_then(|x| x.margin_pct)
-                        .map(|m| (r.interval_km / 1e3, m))
-                })
-                .collect(),
-            dashed: p
+        .map(|(k, id)| {
+            let warning = p
                 .intervals
                 .first()
                 .and_then(|r| r.rules.get(k))
-                .is_some_and(|x| x.severity != crate::rules::Severity::Error),
+                .is_some_and(|x| x.severity != crate::rules::Severity::Error);
+            Line::new(
+                id.clone(),
+                p.intervals
+                    .iter()
+                    .filter_map(|r| {
+                        r.rules
+                            .get(k)
+                            .and_then(|x| x.margin_pct)
+                            .map(|m| (r.interval_km / 1e3, m))
+                    })
+                    .collect(),
+                k,
+            )
+            .stroke(if warning {
+                Stroke::Dashed
+            } else {
+                Stroke::Solid
+            })
         })
         .collect();
     let _ = write!(
         body,
         "<h2>Rule margins against the interval</h2><p>Smallest margin over each rule's scopes, % \
-         (positive passes; dashed: warning-severity rules).</p><figure id=\"plot-margins\">{}</figure>",
-        line_plot(
+         (positive passes; dashed: warning-severity rules).</p>{}",
+        plot::line_plot(
             "Rule margins against the reprofiling interval",
-            "reprofiling interval, 1000 km",
-            "margin, %",
+            &Axis::linear("reprofiling interval, 1000 km"),
+            &Axis::linear("margin, %").from_zero(),
             &margins,
-            false
+            &marker(),
         )
+        .html("plot-margins")
     );
     let _ = write!(
         body,

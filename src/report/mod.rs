@@ -15,6 +15,7 @@ pub use model::*;
 pub mod fixture;
 pub mod html;
 pub mod markdown;
+pub mod plot;
 pub mod tables;
 
 /// Write `report.json`, `report.md`, `report.html` and the tables (CSV and Parquet) into `dir`,
