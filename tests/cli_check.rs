@@ -718,6 +718,8 @@ fn check_time_on_a_cached_report() {
                         cycles_per_1000_km: per,
                         cycles_design_life: per * 2400.0,
                         basis: "counted".into(),
+                        level_lower_n: None,
+                        level_upper_n: None,
                     }
                 })
                 .collect();

@@ -201,7 +201,8 @@ fn report_folder_is_complete_and_valid() {
         "plot-spectrum",
         "plot-segments",
     ] {
-        assert!(html.contains(&format!("id=\"{id}\"><svg")), "{id}");
+        let at = html.find(&format!("<figure id=\"{id}\"")).expect(id);
+        assert!(html[at..].split("</figure>").next().unwrap().contains("<svg"), "{id}");
     }
     assert!(!html.contains("<script") && !html.contains("src=\"http"));
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();

@@ -243,6 +243,192 @@ impl GpdFit {
     }
 }
 
+/// Covariance of (σ, ξ) of a fit from the observed information: the numerical Hessian of the
+/// log-likelihood of `excesses` with `weights` scaled so that they sum to `n_eff` (the number of
+/// observed excesses the weights stand for). `None` when the Hessian is not negative definite
+/// (e.g. ξ ≤ −0.5, where the likelihood is not regular).
+pub fn gpd_covariance(
+    fit: &GpdFit,
+    excesses: &[f64],
+    weights: &[f64],
+    n_eff: f64,
+) -> Option<[[f64; 2]; 2]> {
+    let wsum: f64 = weights.iter().sum();
+    if !(wsum > 0.0 && n_eff > 0.0) || fit.xi <= -0.5 {
+        return None;
+    }
+    let w: Vec<f64> = weights.iter().map(|x| x * n_eff / wsum).collect();
+    let l = |s: f64, x: f64| gpd_log_likelihood(excesses, &w, s, x);
+    let (s, x) = (fit.sigma, fit.xi);
+    let (hs, hx) = (1e-4 * s, 1e-4);
+    let l0 = l(s, x);
+    let dss = (l(s + hs, x) - 2.0 * l0 + l(s - hs, x)) / (hs * hs);
+    let dxx = (l(s, x + hx) - 2.0 * l0 + l(s, x - hx)) / (hx * hx);
+    let dsx = (l(s + hs, x + hx) - l(s + hs, x - hx) - l(s - hs, x + hx) + l(s - hs, x - hx))
+        / (4.0 * hs * hx);
+    // Information I = −H; covariance = I⁻¹.
+    let (a, b, d) = (-dss, -dsx, -dxx);
+    let det = a * d - b * b;
+    if !(a > 0.0 && d > 0.0 && det > 0.0 && det.is_finite()) {
+        return None;
+    }
+    Some([[d / det, -b / det], [-b / det, a / det]])
+}
+
+impl GpdFit {
+    /// Level x with `n` expected exceedances in `distance` (rate λ_u per unit distance):
+    /// u + (σ/ξ)[(λ_u s / n)^ξ − 1]. The inverse of [`GpdFit::exceedances`].
+    pub fn level_with(&self, n: f64, rate: f64, distance: f64) -> f64 {
+        self.level_once_in(rate, distance / n)
+    }
+
+    /// Upper end of the support: u − σ/ξ for ξ < 0, +∞ otherwise.
+    pub fn endpoint(&self) -> f64 {
+        if self.xi < 0.0 {
+            self.threshold - self.sigma / self.xi
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Standard deviation of [`GpdFit::level_with`] by the delta method from the covariance of
+    /// (σ, ξ) (the rate taken as known).
+    pub fn level_sd(&self, cov: &[[f64; 2]; 2], n: f64, rate: f64, distance: f64) -> f64 {
+        let m = rate * distance / n;
+        let lm = m.ln();
+        let (s, x) = (self.sigma, self.xi);
+        // x(σ, ξ) = u + σ g(ξ), g = (m^ξ − 1)/ξ (→ ln m at ξ = 0).
+        let (g, dg) = if x.abs() < 1e-6 {
+            (lm, 0.5 * lm * lm)
+        } else {
+            let mx = (x * lm).exp();
+            ((mx - 1.0) / x, (mx * lm * x - (mx - 1.0)) / (x * x))
+        };
+        let grad = [g, s * dg];
+        let var = grad[0] * grad[0] * cov[0][0]
+            + 2.0 * grad[0] * grad[1] * cov[0][1]
+            + grad[1] * grad[1] * cov[1][1];
+        var.max(0.0).sqrt()
+    }
+}
+
+/// One candidate threshold of the parameter-stability diagnostic.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ThresholdCandidate {
+    pub threshold: f64,
+    /// Weighted mean of the excesses over the threshold (mean-excess / mean residual life).
+    pub mean_excess: f64,
+    /// Number of observed excesses (unweighted).
+    pub excesses: f64,
+    pub xi: f64,
+    /// Standard error of ξ (NaN when the information matrix is not regular).
+    pub xi_se: f64,
+    pub sigma: f64,
+    /// Modified scale σ* = σ − ξ u: constant above a threshold where the GPD holds.
+    pub sigma_star: f64,
+    /// Standard error of σ* (NaN when the information matrix is not regular).
+    pub sigma_star_se: f64,
+}
+
+/// Result of [`select_threshold`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThresholdChoice {
+    pub candidates: Vec<ThresholdCandidate>,
+    /// Index of the chosen candidate.
+    pub chosen: usize,
+    /// Whether the chosen threshold passed the stability test (false: none did; the highest
+    /// fitted candidate is used).
+    pub stable: bool,
+}
+
+/// Smallest number of observed excesses a candidate threshold must leave.
+pub const MIN_EXCESSES: f64 = 50.0;
+/// Absolute floor of the ξ-stability tolerance (a binned, physical record is never exactly
+/// GPD; ξ differences below this do not change the tail materially).
+pub const XI_TOLERANCE: f64 = 0.05;
+
+/// Relative floor of the σ* tolerance.
+pub const SIGMA_STAR_TOLERANCE: f64 = 0.05;
+/// Number of higher candidates a threshold's parameters must agree with.
+pub const STABILITY_WINDOW: usize = 2;
+
+/// Threshold by parameter stability over `candidates` (ascending levels): fit the GPD at each
+/// candidate that leaves at least [`MIN_EXCESSES`] observed excesses and 10 distinct values, and
+/// choose the lowest candidate whose shape ξ and modified scale σ* = σ − ξu agree with those of
+/// the next [`STABILITY_WINDOW`] higher candidates, within 1.96 of the higher one's standard
+/// error (floors [`XI_TOLERANCE`] and [`SIGMA_STAR_TOLERANCE`]·σ*): both are constant in the
+/// threshold where the excesses are GPD, and drift where the bulk still shapes them. Data as weighted values (`values`, `weights` for the route-weighted rates,
+/// `observed` for the unweighted counts behind them). `None` when no candidate can be fitted.
+pub fn select_threshold(
+    values: &[f64],
+    weights: &[f64],
+    observed: &[f64],
+    candidates: &[f64],
+) -> Option<ThresholdChoice> {
+    let mut fitted = Vec::new();
+    for &u in candidates {
+        let (mut y, mut w) = (Vec::new(), Vec::new());
+        let mut n_obs = 0.0;
+        for ((&x, &wi), &o) in values.iter().zip(weights).zip(observed) {
+            if x > u && wi > 0.0 {
+                y.push(x - u);
+                w.push(wi);
+                n_obs += o;
+            }
+        }
+        if n_obs < MIN_EXCESSES || y.len() < 10 {
+            continue;
+        }
+        let Ok(fit) = fit_gpd(u, &y, Some(&w)) else {
+            continue;
+        };
+        let wsum: f64 = w.iter().sum();
+        let mean_excess = y.iter().zip(&w).map(|(a, b)| a * b).sum::<f64>() / wsum;
+        let cov = gpd_covariance(&fit, &y, &w, n_obs);
+        let se = cov.map_or(f64::NAN, |c| c[1][1].sqrt());
+        let star_se = cov.map_or(f64::NAN, |c| {
+            (c[0][0] + u * u * c[1][1] - 2.0 * u * c[0][1])
+                .max(0.0)
+                .sqrt()
+        });
+        fitted.push(ThresholdCandidate {
+            threshold: u,
+            mean_excess,
+            excesses: n_obs,
+            xi: fit.xi,
+            xi_se: se,
+            sigma: fit.sigma,
+            sigma_star: fit.sigma - fit.xi * u,
+            sigma_star_se: star_se,
+        });
+    }
+    if fitted.is_empty() {
+        return None;
+    }
+    let stable_at = |k: usize| {
+        let a = &fitted[k];
+        fitted[k + 1..].iter().take(STABILITY_WINDOW).all(|c| {
+            let se = |x: f64| if x.is_finite() { x } else { 0.0 };
+            (c.xi - a.xi).abs() <= (1.96 * se(c.xi_se)).max(XI_TOLERANCE)
+                && (c.sigma_star - a.sigma_star).abs()
+                    <= (1.96 * se(c.sigma_star_se)).max(SIGMA_STAR_TOLERANCE * a.sigma_star.abs())
+        })
+    };
+    // The highest candidate is trivially "stable" (nothing above it): it only counts when there
+    // is a single candidate.
+    let last = fitted.len() - 1;
+    let found = (0..last).find(|&k| stable_at(k));
+    let (chosen, stable) = match found {
+        Some(k) => (k, true),
+        None => (last, fitted.len() == 1),
+    };
+    Some(ThresholdChoice {
+        candidates: fitted,
+        chosen,
+        stable,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -332,5 +518,46 @@ mod tests {
         assert_eq!(decluster_peaks(&x, 1.0, 1), vec![2.0, 1.5, 3.0]);
         // run 2: the single sample at 0.5 does not end the first cluster.
         assert_eq!(decluster_peaks(&x, 1.0, 2), vec![2.0, 3.0]);
+    }
+
+    #[test]
+    fn return_level_inverts_exceedances_and_the_band_widens_outwards() {
+        let y = sample_gpd(5000, 2.0, -0.1, 5);
+        let f = fit_gpd(10.0, &y, None).unwrap();
+        let w = vec![1.0; y.len()];
+        let cov = gpd_covariance(&f, &y, &w, y.len() as f64).unwrap();
+        // SE of ξ at n = 5000 ≈ (1+ξ)/√n ≈ 0.013; the numerical Hessian gets it within 30 %.
+        let se = cov[1][1].sqrt();
+        assert!((se / (0.9 / 5000f64.sqrt()) - 1.0).abs() < 0.3, "se {se}");
+        let lvl = f.level_with(10.0, 3.0, 1000.0);
+        assert!((f.exceedances(lvl, 3.0, 1000.0) - 10.0).abs() < 1e-9);
+        let near = f.level_sd(&cov, 1000.0, 3.0, 1000.0);
+        let far = f.level_sd(&cov, 1.0, 3.0, 1000.0);
+        assert!(far > near && near >= 0.0, "{near} {far}");
+        assert!(f.endpoint() > lvl);
+    }
+
+    #[test]
+    fn threshold_choice_skips_a_non_gpd_bulk() {
+        // Bulk: many values uniform on 0..10 (not GPD above 0); tail: GPD above 10 (ξ = −0.2).
+        let mut v: Vec<f64> = (0..100_000)
+            .map(|k| 10.0 * (k as f64 + 0.5) / 100_000.0)
+            .collect();
+        v.extend(sample_gpd(4000, 3.0, -0.2, 9).into_iter().map(|e| 10.0 + e));
+        let w = vec![1.0; v.len()];
+        let cands: Vec<f64> = (0..12).map(|k| 2.0 * k as f64).collect();
+        let c = select_threshold(&v, &w, &w, &cands).unwrap();
+        let u = c.candidates[c.chosen].threshold;
+        assert!(c.stable);
+        assert!(
+            u >= 10.0,
+            "threshold {u} inside the bulk: {:?}",
+            c.candidates
+        );
+        assert!(
+            (c.candidates[c.chosen].xi + 0.2).abs() < 0.1,
+            "{u} {:?}",
+            c.candidates
+        );
     }
 }

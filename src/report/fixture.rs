@@ -21,6 +21,8 @@ fn exceedance_table(scale: f64) -> Vec<ExceedancePoint> {
                 cycles_per_1000_km: per,
                 cycles_design_life: per * 2400.0,
                 basis: if k < 15 { "counted" } else { "tail_fit" }.into(),
+                level_lower_n: None,
+                level_upper_n: None,
             }
         })
         .collect()

@@ -155,7 +155,45 @@ pub fn plots(r: &Report) -> String {
             Line::new(format!("row {} GPD tail", row.row), pts("tail_fit"), i)
                 .stroke(Stroke::Dashed),
         );
+        let band = |f: fn(&super::ExceedancePoint) -> Option<f64>| -> Vec<(f64, f64)> {
+            row.exceedance
+                .iter()
+                .filter(|p| p.basis == "tail_fit")
+                .filter_map(|p| f(p).map(|l| (p.cycles_design_life, l / 1e3)))
+                .collect()
+        };
+        let lower = band(|p| p.level_lower_n);
+        let upper = band(|p| p.level_upper_n);
+        if !lower.is_empty() {
+            let pct = row.tail_fit.as_ref().map_or(95.0, |t| t.confidence_pct);
+            ex.push(
+                Line::new(format!("row {} {pct} % band", row.row), lower, i).stroke(Stroke::Dotted),
+            );
+            ex.push(Line::new(String::new(), upper, i).stroke(Stroke::Dotted));
+        }
     }
+    // The physical bound, drawn when it is near the plotted levels (otherwise stated below).
+    let top = ex
+        .iter()
+        .flat_map(|l| l.points.iter().map(|p| p.1))
+        .fold(0.0, f64::max);
+    let bound_kn = w
+        .rows
+        .iter()
+        .filter_map(|r| r.tail_fit.as_ref().map(|t| t.bound_n / 1e3))
+        .filter(|b| *b > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let refs: Vec<Ref> = if bound_kn.is_finite() && bound_kn <= 1.5 * top {
+        vec![Ref::Y(
+            bound_kn,
+            format!(
+                "physical bound {} kN",
+                plot::fmt_tick((bound_kn * 10.0).round() / 10.0)
+            ),
+        )]
+    } else {
+        Vec::new()
+    };
     let _ = write!(
         body,
         "<h2>Exceedance of the roller–outer-raceway load ({})</h2>{}",
@@ -165,10 +203,11 @@ pub fn plots(r: &Report) -> String {
             &Axis::log("cycles in the design life"),
             &Axis::linear("roller load, kN").from_zero(),
             &ex,
-            &[],
+            &refs,
         )
         .html("plot-exceedance")
     );
+    body.push_str(&tail_section(w));
     let pos: Vec<Line> = w
         .rows
         .iter()
@@ -304,4 +343,113 @@ pub fn plots(r: &Report) -> String {
         );
     }
     body
+}
+
+/// The tail fits of a bearing's rows: parameters, bound and the threshold diagnostic.
+fn tail_section(w: &super::BearingReport) -> String {
+    let mut s = String::new();
+    let fits: Vec<(u32, &super::TailFit)> = w
+        .rows
+        .iter()
+        .filter_map(|r| r.tail_fit.as_ref().map(|t| (r.row, t)))
+        .collect();
+    if fits.is_empty() {
+        return s;
+    }
+    s.push_str(
+        "<h3>Tail fit (generalised Pareto) and its diagnostics</h3><table><tr><th>row</th>\
+         <th>threshold kN</th><th>bulk edge kN</th><th>threshold stable</th><th>excesses</th>\
+         <th>ξ</th><th>σ kN</th><th>once in the design life kN</th><th>tail tabulated to kN</th>\
+         <th>bound kN</th><th>cycles above the bound</th><th>extrapolation × record</th></tr>",
+    );
+    for (row, t) in &fits {
+        let _ = write!(
+            s,
+            "<tr><td>{row}</td><td>{:.2}</td><td>{:.2}</td><td>{}</td><td>{:.0}</td><td>{:.3}</td>\
+             <td>{:.2}</td><td>{:.1}</td><td>{:.1}</td><td>{:.1}</td><td>{:.3e}</td><td>{:.3e}</td></tr>",
+            t.threshold_n / 1e3,
+            t.bulk_upper_n / 1e3,
+            if t.threshold_method.is_empty() {
+                "–"
+            } else if t.threshold_stable {
+                "yes"
+            } else {
+                "<b>no</b>"
+            },
+            t.excesses,
+            t.xi,
+            t.sigma_n / 1e3,
+            t.level_once_in_design_life_n / 1e3,
+            t.tail_end_n / 1e3,
+            t.bound_n / 1e3,
+            t.cycles_above_bound_design_life,
+            t.extrapolation_factor
+        );
+    }
+    s.push_str("</table>");
+    let t0 = fits[0].1;
+    if t0.threshold_method.is_empty() {
+        s.push_str(
+            "<p><b>This report was made before the tail diagnostics existed</b>: its tail starts at \
+             the level exceeded by 10 % of the cycles and is not bounded; regenerate it.</p>",
+        );
+        return s;
+    }
+    let _ = write!(
+        s,
+        "<p>Threshold: {}. Bound: {} ({:.1} kN). The tail is tabulated above the largest counted \
+         peak up to the level reached once in the design life, never above the bound; its band is \
+         the {} % confidence of the level from the fit's σ, ξ (sampling of the simulated record \
+         only, not the model).</p>",
+        esc(&t0.threshold_method),
+        esc(&t0.bound_basis),
+        t0.bound_n / 1e3,
+        t0.confidence_pct
+    );
+    for (row, t) in &fits {
+        if t.cycles_above_bound_design_life > 1.0 {
+            let _ = write!(
+                s,
+                "<p><b>Row {row}: the fitted tail puts {:.3e} cycles above the bound in the design \
+                 life</b> — a load the bearing cannot carry statically; the tail is cut at the bound \
+                 and the extrapolation is not credible there.</p>",
+                t.cycles_above_bound_design_life
+            );
+        }
+        if !t.threshold_stable {
+            let _ = write!(
+                s,
+                "<p><b>Row {row}: no candidate threshold passed the stability test</b>; the highest \
+                 fitted one is used. Treat the tail as indicative.</p>"
+            );
+        }
+        let _ = write!(
+            s,
+            "<details><summary>Row {row}: threshold candidates (mean excess and parameter \
+             stability)</summary><table><tr><th>threshold kN</th><th>cycles above %</th>\
+             <th>excesses</th><th>mean excess kN</th><th>ξ</th><th>SE ξ</th><th>σ* = σ − ξu kN</th>\
+             <th></th></tr>"
+        );
+        for c in &t.candidates {
+            let _ = write!(
+                s,
+                "<tr><td>{:.2}</td><td>{:.3}</td><td>{:.0}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td>\
+                 <td>{:.3}</td><td>{}</td></tr>",
+                c.threshold_n / 1e3,
+                c.exceeded_pct,
+                c.excesses,
+                c.mean_excess_n / 1e3,
+                c.xi,
+                c.xi_se.map_or("–".into(), |v| format!("{v:.3}")),
+                c.sigma_star_n / 1e3,
+                if c.threshold_n == t.threshold_n {
+                    "chosen"
+                } else {
+                    ""
+                }
+            );
+        }
+        s.push_str("</table></details>");
+    }
+    s
 }

@@ -85,6 +85,9 @@ pub fn render(r: &Report) -> String {
             let _ = writeln!(s, "| {} | {:.2} |", d.name, 100.0 * d.share);
         }
     }
+    if let Some(w) = worst {
+        s.push_str(&tail_section(w));
+    }
     if let Some(text) = r.wheel_rail_summary() {
         let _ = writeln!(s, "\n## Wheel–rail contact\n\n{text}");
     }
@@ -129,5 +132,84 @@ pub fn render(r: &Report) -> String {
         r.timing.conditions_simulated,
         r.timing.conditions_from_cache
     );
+    s
+}
+
+/// The tail fits of a bearing's rows (see `html::tail_section`).
+fn tail_section(w: &super::BearingReport) -> String {
+    let mut s = String::new();
+    let fits: Vec<(u32, &super::TailFit)> = w
+        .rows
+        .iter()
+        .filter_map(|r| r.tail_fit.as_ref().map(|t| (r.row, t)))
+        .collect();
+    if fits.is_empty() {
+        return s;
+    }
+    let _ = writeln!(s, "\n## Exceedance tail of {} (generalised Pareto)\n", w.id);
+    let _ = writeln!(
+        s,
+        "| row | threshold kN | bulk edge kN | stable | excesses | ξ | σ kN | once in the design life kN | tabulated to kN | bound kN | cycles above the bound | extrapolation × record |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for (row, t) in &fits {
+        let _ = writeln!(
+            s,
+            "| {row} | {:.2} | {:.2} | {} | {:.0} | {:.3} | {:.2} | {:.1} | {:.1} | {:.1} | {:.3e} | {:.3e} |",
+            t.threshold_n / 1e3,
+            t.bulk_upper_n / 1e3,
+            if t.threshold_method.is_empty() {
+                "–"
+            } else if t.threshold_stable {
+                "yes"
+            } else {
+                "**no**"
+            },
+            t.excesses,
+            t.xi,
+            t.sigma_n / 1e3,
+            t.level_once_in_design_life_n / 1e3,
+            t.tail_end_n / 1e3,
+            t.bound_n / 1e3,
+            t.cycles_above_bound_design_life,
+            t.extrapolation_factor
+        );
+    }
+    let t0 = fits[0].1;
+    if t0.threshold_method.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n**Made before the tail diagnostics existed**: this tail starts at the level exceeded \
+             by 10 % of the cycles and is not bounded; regenerate the report."
+        );
+        return s;
+    }
+    let _ = writeln!(
+        s,
+        "\nThreshold: {}. Bound: {} ({:.1} kN). Tabulated above the largest counted peak up to the \
+         level reached once in the design life, never above the bound; the {} % band of each tail \
+         row is the sampling uncertainty of the fit (not the model's).",
+        t0.threshold_method,
+        t0.bound_basis,
+        t0.bound_n / 1e3,
+        t0.confidence_pct
+    );
+    for (row, t) in &fits {
+        if t.cycles_above_bound_design_life > 1.0 {
+            let _ = writeln!(
+                s,
+                "\n**Row {row}: the fitted tail puts {:.3e} cycles above the bound in the design \
+                 life**: cut at the bound, not credible there.",
+                t.cycles_above_bound_design_life
+            );
+        }
+        if !t.threshold_stable {
+            let _ = writeln!(
+                s,
+                "\n**Row {row}: no candidate threshold passed the stability test**; the highest \
+                 fitted one is used. Treat the tail as indicative."
+            );
+        }
+    }
     s
 }

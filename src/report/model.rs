@@ -180,8 +180,69 @@ pub struct TailFit {
     pub xi: f64,
     /// Cycles per km with a peak above the threshold.
     pub rate_per_km: f64,
-    /// Peak roller load reached once (on average) in the design life, N.
+    /// Peak roller load reached once (on average) in the design life by the fitted GPD, N (may
+    /// exceed `bound_n`: the tabulated tail never does).
     pub level_once_in_design_life_n: f64,
+    // --- Tail diagnostics (issue 20); absent in reports made before them. ---
+    /// How the threshold was chosen.
+    #[serde(default)]
+    pub threshold_method: String,
+    /// Whether the chosen threshold passed the parameter-stability test (false: no candidate did
+    /// and the highest fitted one is used).
+    #[serde(default)]
+    pub threshold_stable: bool,
+    /// Level exceeded by 10 % of the cycles: the upper edge of the bulk, N.
+    #[serde(default)]
+    pub bulk_upper_n: f64,
+    /// The candidate thresholds of the diagnostic, ascending.
+    #[serde(default)]
+    pub candidates: Vec<TailCandidate>,
+    /// Observed (unweighted) cycle peaks above the threshold in the simulated windows.
+    #[serde(default)]
+    pub excesses: f64,
+    /// Physical upper bound of the roller load, N: the tail is never tabulated above it.
+    #[serde(default)]
+    pub bound_n: f64,
+    /// What the bound is.
+    #[serde(default)]
+    pub bound_basis: String,
+    /// Highest tabulated tail level, N: the once-in-the-design-life level, or the bound when
+    /// that lies below it.
+    #[serde(default)]
+    pub tail_end_n: f64,
+    /// Cycles the fitted GPD puts above `bound_n` in the design life (0 for a tail bounded
+    /// below it): above 1 the fit extrapolates into loads the bearing cannot carry statically.
+    #[serde(default)]
+    pub cycles_above_bound_design_life: f64,
+    /// Upper end of the fitted distribution u − σ/ξ for ξ < 0, N (absent: unbounded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub endpoint_n: Option<f64>,
+    /// Design mileage over the simulated distance that represents it (the route-weighted
+    /// record): how far the tail extrapolates in return period.
+    #[serde(default)]
+    pub extrapolation_factor: f64,
+    /// Confidence level of `level_lower_n` / `level_upper_n` in the tail rows, %.
+    #[serde(default)]
+    pub confidence_pct: f64,
+}
+
+/// One candidate threshold of the tail's parameter-stability / mean-excess diagnostic.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TailCandidate {
+    pub threshold_n: f64,
+    /// Share of the cycles with a peak above the threshold, %.
+    pub exceeded_pct: f64,
+    /// Observed cycle peaks above the threshold.
+    pub excesses: f64,
+    /// Mean excess over the threshold, N (linear in the threshold where the GPD holds).
+    pub mean_excess_n: f64,
+    pub xi: f64,
+    /// Standard error of ξ (absent when the likelihood is not regular there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub xi_se: Option<f64>,
+    /// Modified scale σ − ξ u, N (constant above a threshold where the GPD holds).
+    pub sigma_star_n: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -201,6 +262,12 @@ pub struct ExceedancePoint {
     pub cycles_design_life: f64,
     /// `counted` inside the simulated range, `tail_fit` extrapolated (GPD).
     pub basis: String,
+    /// Tail rows: confidence band of the level at these cycles (delta method on the fit's σ, ξ;
+    /// the sampling of the simulated record only, not the model), N; capped at the bound.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub level_lower_n: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub level_upper_n: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

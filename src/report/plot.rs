@@ -524,7 +524,12 @@ pub fn line_plot(title: &str, x: &Axis, y: &Axis, lines: &[Line], refs: &[Ref]) 
         });
     }
     let all: Vec<Line> = lines.into_iter().chain(ref_lines).collect();
-    let entries: Vec<Entry> = all.iter().map(entry).collect();
+    // Unnamed series (the second edge of a band) have no legend entry.
+    let entries: Vec<Entry> = all
+        .iter()
+        .filter(|l| !l.name.is_empty())
+        .map(entry)
+        .collect();
     let r = match (x.scale, y.scale) {
         (Scale::Linear, Scale::Linear) => draw_xy(title, x, y, &tx, &ty, &all, &entries, lin, lin),
         (Scale::Log, Scale::Linear) => draw_xy(title, x, y, &tx, &ty, &all, &entries, log, lin),

@@ -23,17 +23,19 @@
 //! # Exceedance
 //! Rainflow cycle peaks of the rollers' outer loads of a row, as cycles per km summed over the
 //! conditions with their fractions; counted levels up to the largest simulated peak; and a
-//! generalised Pareto tail fitted (weighted ML, `fatigue::pot`) to the peaks above the level
-//! exceeded by 10 % of the cycles, tabulated from that threshold to the level exceeded once in
-//! the design mileage (or to the largest counted peak when the fitted tail is bounded below it,
-//! ξ < 0 — roller-load peaks pile up under the load-zone maximum).
+//! generalised Pareto tail fitted (weighted ML, `fatigue::pot`) to the peaks above a threshold
+//! chosen from the data by parameter stability (`fatigue::pot::select_threshold`, candidates
+//! from the level exceeded by 10 % of the cycles — the upper edge of the bulk — upwards),
+//! tabulated above the largest counted peak up to the level exceeded once in the design mileage
+//! and never above the physical bound [`static_capacity_roller_load_n`] (the roller load of the
+//! static rating's 4000 MPa). Tail rows carry a 95 % band of the level (delta method).
 
 use super::condition::ConditionResult;
 use super::execute::ExecutionStats;
 use super::expand::Expansion;
 use super::RouteInputs;
 use crate::bearing::{BearingGeometry, Raceway};
-use crate::fatigue::fit_gpd;
+use crate::fatigue::{fit_gpd, gpd_covariance, select_threshold};
 use crate::life::{self, RacewayRatings, RatingConstants};
 use crate::report::*;
 
@@ -64,12 +66,45 @@ fn nice_step(max: f64, n: f64) -> f64 {
     10.0 * mag
 }
 
-/// Exceedance table of one row from per-bin rates (cycles per km, bins of `bin_n`).
-fn exceedance(
-    rates: &[f64],
+/// Stress at the centre of the most heavily loaded roller contact at the static load rating C0
+/// of a roller bearing (ISO 76), Pa.
+pub const STATIC_RATING_STRESS_PA: f64 = 4.0e9;
+
+/// Share of the cycles above the candidate thresholds of the tail diagnostic, ascending
+/// thresholds (the first is the upper edge of the bulk).
+const TAIL_CANDIDATE_SHARES: [f64; 9] = [0.1, 0.05, 0.02, 0.01, 0.005, 0.002, 0.001, 5e-4, 2e-4];
+/// Two-sided confidence of the tail band, and its normal quantile.
+const CONFIDENCE_PCT: f64 = 95.0;
+const Z_CONFIDENCE: f64 = 1.959_963_984_540_054;
+
+/// The roller load at which the Hertz line-contact stress reaches
+/// [`STATIC_RATING_STRESS_PA`] on the more stressed raceway, N: the physical bound of the tail
+/// (p0 ∝ √Q for a line contact, so one evaluation gives it).
+pub fn static_capacity_roller_load_n(g: &BearingGeometry) -> f64 {
+    let q_ref = 1e4;
+    [Raceway::Inner, Raceway::Outer]
+        .into_iter()
+        .map(|r| q_ref * (STATIC_RATING_STRESS_PA / g.line_contact_stress(q_ref, r).p0).powi(2))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Data of one row's exceedance table.
+struct RowPeaks<'a> {
+    /// Route-weighted cycles per km in each peak bin.
+    rates: &'a [f64],
+    /// Observed (unweighted) cycles in each bin over all simulated windows.
+    observed: &'a [f64],
     bin_n: f64,
     design_km: f64,
-) -> (Vec<ExceedancePoint>, Option<TailFit>) {
+    /// Simulated distance of all windows, km.
+    simulated_km: f64,
+    bound_n: f64,
+}
+
+/// Exceedance table of one row: counted levels up to the largest simulated peak, then the GPD
+/// tail from there to the level reached once in the design life, never above the bound.
+fn exceedance(d: &RowPeaks) -> (Vec<ExceedancePoint>, Option<TailFit>) {
+    let (rates, bin_n, design_km) = (d.rates, d.bin_n, d.design_km);
     let mut out = Vec::new();
     let Some(top) = rates.iter().rposition(|&r| r > 0.0) else {
         return (out, None);
@@ -98,56 +133,124 @@ fn exceedance(
                 cycles_per_1000_km: n * 1000.0,
                 cycles_design_life: n * design_km,
                 basis: "counted".into(),
+                level_lower_n: None,
+                level_upper_n: None,
             });
         }
         level += step;
     }
-    // Tail: threshold where 10 % of the cycles lie above.
+    // Tail. Candidate thresholds: the bin edges exceeded by the given shares of the cycles.
     let total = cum[0];
-    let Some(ku) = (0..=top).find(|&k| cum[k] <= 0.1 * total) else {
+    let mut cand_k: Vec<usize> = TAIL_CANDIDATE_SHARES
+        .iter()
+        .filter_map(|&share| (0..=top).find(|&k| cum[k] <= share * total))
+        .collect();
+    cand_k.dedup();
+    let Some(&bulk_k) = cand_k.first() else {
         return (out, None);
     };
-    let u = ku as f64 * bin_n;
+    let values: Vec<f64> = (0..=top).map(|k| (k as f64 + 0.5) * bin_n).collect();
+    let observed: Vec<f64> = (0..=top)
+        .map(|k| d.observed.get(k).copied().unwrap_or(0.0))
+        .collect();
+    let cands: Vec<f64> = cand_k.iter().map(|&k| k as f64 * bin_n).collect();
+    let Some(choice) = select_threshold(&values, &rates[..=top], &observed, &cands) else {
+        return (out, None);
+    };
+    let chosen = choice.candidates[choice.chosen];
+    let u = chosen.threshold;
+    let ku = (u / bin_n).round() as usize;
     let (mut y, mut w) = (Vec::new(), Vec::new());
     for (k, &r) in rates.iter().enumerate().take(top + 1).skip(ku) {
         if r > 0.0 {
-            y.push((k as f64 + 0.5) * bin_n - u);
+            y.push(values[k] - u);
             w.push(r);
         }
     }
+    let Ok(fit) = fit_gpd(u, &y, Some(&w)) else {
+        return (out, None);
+    };
     let rate_u = cum[ku];
-    let mut tail = None;
-    if let Ok(fit) = fit_gpd(u, &y, Some(&w)) {
-        // The fitted tail from the threshold to the level exceeded once in the design life (or
-        // to the largest counted peak when the fitted tail is bounded below it, ξ < 0).
-        let once = fit.level_once_in(rate_u, design_km);
-        let start = (top + 1) as f64 * bin_n;
-        let end = if once.is_finite() {
-            once.max(start)
-        } else {
-            start
-        };
-        if end > u {
-            for i in 0..=8 {
-                let level = u + (end - u) * i as f64 / 8.0;
-                let n = fit.exceedances(level, rate_u, design_km);
-                out.push(ExceedancePoint {
-                    level_n: level,
-                    cycles_per_1000_km: n / design_km * 1000.0,
-                    cycles_design_life: n,
-                    basis: "tail_fit".into(),
-                });
-            }
+    let cov = gpd_covariance(&fit, &y, &w, chosen.excesses);
+    let once = fit.level_once_in(rate_u, design_km);
+    let bound = d.bound_n;
+    let end = if once.is_finite() {
+        once.min(bound)
+    } else {
+        bound
+    };
+    // Tabulate above the counted range only (below it the counted rows are the data).
+    let start = (top + 1) as f64 * bin_n;
+    if end > start {
+        for i in 0..=8 {
+            let level = start + (end - start) * i as f64 / 8.0;
+            let n = fit.exceedances(level, rate_u, design_km);
+            let band = cov.filter(|_| n > 0.0).map(|c| {
+                let sd = fit.level_sd(&c, n, rate_u, design_km);
+                (
+                    (level - Z_CONFIDENCE * sd).max(u),
+                    (level + Z_CONFIDENCE * sd).min(bound),
+                )
+            });
+            out.push(ExceedancePoint {
+                level_n: level,
+                cycles_per_1000_km: n / design_km * 1000.0,
+                cycles_design_life: n,
+                basis: "tail_fit".into(),
+                level_lower_n: band.map(|b| b.0),
+                level_upper_n: band.map(|b| b.1),
+            });
         }
-        tail = once.is_finite().then_some(TailFit {
-            threshold_n: u,
-            sigma_n: fit.sigma,
-            xi: fit.xi,
-            rate_per_km: rate_u,
-            level_once_in_design_life_n: once,
-        });
     }
-    (out, tail)
+    let tail = TailFit {
+        threshold_n: u,
+        sigma_n: fit.sigma,
+        xi: fit.xi,
+        rate_per_km: rate_u,
+        level_once_in_design_life_n: once,
+        threshold_method: format!(
+            "parameter stability: the lowest candidate (bin edges exceeded by 10 % … 0.02 % of the \
+             cycles, at least {} observed excesses) whose shape ξ lies within max(1.96 SE, {}) of \
+             the ξ at every higher candidate; weighted maximum likelihood (route-weighted rates)",
+            crate::fatigue::pot::MIN_EXCESSES,
+            crate::fatigue::pot::XI_TOLERANCE
+        ),
+        threshold_stable: choice.stable,
+        bulk_upper_n: bulk_k as f64 * bin_n,
+        candidates: choice
+            .candidates
+            .iter()
+            .map(|c| {
+                let k = (c.threshold / bin_n).round() as usize;
+                TailCandidate {
+                    threshold_n: c.threshold,
+                    exceeded_pct: 100.0 * cum[k.min(top + 1)] / total,
+                    excesses: c.excesses,
+                    mean_excess_n: c.mean_excess,
+                    xi: c.xi,
+                    xi_se: c.xi_se.is_finite().then_some(c.xi_se),
+                    sigma_star_n: c.sigma_star,
+                }
+            })
+            .collect(),
+        excesses: chosen.excesses,
+        bound_n: bound,
+        bound_basis: format!(
+            "roller load at which the Hertz line-contact stress reaches {:.0} MPa on the more \
+             stressed raceway (the ISO 76 stress of the static load rating C0 of a roller bearing)",
+            STATIC_RATING_STRESS_PA / 1e6
+        ),
+        tail_end_n: end,
+        cycles_above_bound_design_life: if once.is_finite() && once <= bound {
+            0.0
+        } else {
+            fit.exceedances(bound, rate_u, design_km)
+        },
+        endpoint_n: fit.endpoint().is_finite().then(|| fit.endpoint()),
+        extrapolation_factor: design_km / d.simulated_km.max(f64::MIN_POSITIVE),
+        confidence_pct: CONFIDENCE_PCT,
+    };
+    (out, Some(tail))
 }
 
 /// Build the report. `wall_time_s` and `stats` go to the `timing` block only.
@@ -171,6 +274,8 @@ pub fn aggregate(
     let a1 = life::a1(r.reliability_pct, "reliability_pct")?;
     let cu = life::fatigue_load_limit(ratings.c0_n, g.pitch_diameter * 1e3);
     let n_bearings = results.first().map_or(8, |x| x.bearings.len());
+    let simulated_km: f64 = results.iter().map(|x| x.window_km).sum();
+    let bound_n = static_capacity_roller_load_n(&g);
     let positions = results
         .first()
         .map(|x| x.positions.clone())
@@ -268,18 +373,28 @@ pub fn aggregate(
         let rows: Vec<RowReport> = (0..2)
             .map(|row| {
                 let mut rates: Vec<f64> = Vec::new();
+                let mut observed: Vec<f64> = Vec::new();
                 let mut bin = super::condition::PEAK_BIN_N;
                 for (res, f) in results.iter().zip(&fractions) {
                     let h = &res.bearings[bi].peaks[row];
                     bin = h.bin_n;
                     if h.counts.len() > rates.len() {
                         rates.resize(h.counts.len(), 0.0);
+                        observed.resize(h.counts.len(), 0.0);
                     }
-                    for (a, c) in rates.iter_mut().zip(&h.counts) {
+                    for ((a, o), c) in rates.iter_mut().zip(observed.iter_mut()).zip(&h.counts) {
                         *a += f * c / res.window_km;
+                        *o += c;
                     }
                 }
-                let (exceedance, tail_fit) = exceedance(&rates, bin, design_km);
+                let (exceedance, tail_fit) = exceedance(&RowPeaks {
+                    rates: &rates,
+                    observed: &observed,
+                    bin_n: bin,
+                    design_km,
+                    simulated_km,
+                    bound_n,
+                });
                 RowReport {
                     row: row as u32 + 1,
                     l10_km: 1.0 / rows_d[row],
@@ -510,4 +625,111 @@ fn wheel_rail_info(wheels: &[crate::route::condition::WheelResult]) -> Option<Wh
             .fold(0.0, f64::max),
         worst_wheel: worst.id.clone(),
     })
+}
+
+#[cfg(test)]
+mod tail_tests {
+    use super::*;
+
+    /// Peak histogram like the reference route's: a bulk of cycles below 10 kN and a heavy
+    /// (ξ = 0.2) tail above, 50 N bins up to 150 kN (where one cycle in the record is expected
+    /// above); observed counts from a 20 km record.
+    fn peaks(xi: f64) -> (Vec<f64>, Vec<f64>) {
+        let bin = 50.0;
+        let (sigma, u0) = (2700.0, 10_000.0);
+        let simulated_km = 20.0;
+        let mut observed = Vec::new();
+        for k in 0..3000 {
+            let x = (k as f64 + 0.5) * bin;
+            let n = if x < u0 {
+                4000.0
+            } else {
+                // Cycles in the bin from the GPD survival above u0 (200 000 cycles above it).
+                let s = |x: f64| (1.0 + xi * (x - u0) / sigma).max(0.0).powf(-1.0 / xi);
+                200_000.0 * (s(x - 0.5 * bin) - s(x + 0.5 * bin))
+            };
+            observed.push(n);
+        }
+        let rates = observed.iter().map(|c| c / simulated_km).collect();
+        (rates, observed)
+    }
+
+    fn run(xi: f64, bound_n: f64) -> (Vec<ExceedancePoint>, TailFit) {
+        let (rates, observed) = peaks(xi);
+        let (t, fit) = exceedance(&RowPeaks {
+            rates: &rates,
+            observed: &observed,
+            bin_n: 50.0,
+            design_km: 2.4e6,
+            simulated_km: 20.0,
+            bound_n,
+        });
+        (t, fit.expect("a tail"))
+    }
+
+    #[test]
+    fn the_tail_never_exceeds_the_bound_and_starts_above_the_counted_range() {
+        let bound = 300_000.0;
+        let (table, fit) = run(0.2, bound);
+        let counted_max = table
+            .iter()
+            .filter(|p| p.basis == "counted")
+            .map(|p| p.level_n)
+            .fold(0.0, f64::max);
+        let tail: Vec<_> = table.iter().filter(|p| p.basis == "tail_fit").collect();
+        assert!(!tail.is_empty(), "{fit:?}");
+        for p in &tail {
+            assert!(p.level_n <= bound && p.level_n > counted_max, "{p:?}");
+            let up = p
+                .level_upper_n
+                .unwrap_or_else(|| panic!("no band: {p:?} {:?}", fit.candidates));
+            assert!(up <= bound, "{p:?}");
+            assert!(p.level_lower_n.unwrap() <= p.level_n, "{p:?}");
+        }
+        // A heavy tail fitted on 20 km reaches past the bound in 2.4e6 km: capped there, and the
+        // cycles the fit would put above it are reported.
+        assert!(fit.level_once_in_design_life_n > bound);
+        assert_eq!(fit.tail_end_n, bound);
+        assert!(fit.cycles_above_bound_design_life > 1.0);
+        // The threshold lies above the bulk (the level exceeded by 10 % of the cycles) and is
+        // the candidate the stability diagnostic chose.
+        assert!(fit.threshold_n >= fit.bulk_upper_n, "{fit:?}");
+        assert!(fit.threshold_n >= 10_000.0, "{fit:?}");
+        assert!(fit.threshold_stable, "{:?}", fit.candidates);
+        assert!((fit.xi - 0.2).abs() < 0.1, "{fit:?}");
+        assert!(fit
+            .candidates
+            .iter()
+            .any(|c| c.threshold_n == fit.threshold_n));
+        assert!(fit.extrapolation_factor > 1e5);
+    }
+
+    #[test]
+    fn a_bounded_tail_ends_at_its_once_in_the_design_life_level() {
+        let (table, fit) = run(-0.3, 1e9);
+        assert!(fit.xi < 0.0, "{fit:?}");
+        assert_eq!(fit.cycles_above_bound_design_life, 0.0);
+        let end = fit.endpoint_n.unwrap();
+        for p in table.iter().filter(|p| p.basis == "tail_fit") {
+            assert!(p.level_n <= fit.level_once_in_design_life_n + 1e-6);
+            assert!(p.level_n <= end);
+        }
+    }
+
+    #[test]
+    fn the_static_capacity_bound_is_the_4000_mpa_roller_load() {
+        let spec = crate::config::load::<crate::config::BearingSpec>("bearing", "tbu-130x240x160")
+            .unwrap()
+            .value;
+        let g = BearingGeometry::from_spec(&spec);
+        let q = static_capacity_roller_load_n(&g);
+        let p = |r| g.line_contact_stress(q, r).p0;
+        let worst = p(Raceway::Inner).max(p(Raceway::Outer));
+        assert!(
+            (worst / STATIC_RATING_STRESS_PA - 1.0).abs() < 1e-9,
+            "{worst}"
+        );
+        // Far above the largest simulated roller load of the reference route (44.8 kN).
+        assert!(q > 100e3, "{q}");
+    }
 }

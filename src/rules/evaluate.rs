@@ -412,6 +412,8 @@ mod tests {
             cycles_per_1000_km: n,
             cycles_design_life: n * 1000.0,
             basis: "counted".into(),
+            level_lower_n: None,
+            level_upper_n: None,
         }
     }
 
