@@ -202,7 +202,14 @@ fn report_folder_is_complete_and_valid() {
         "plot-segments",
     ] {
         let at = html.find(&format!("<figure id=\"{id}\"")).expect(id);
-        assert!(html[at..].split("</figure>").next().unwrap().contains("<svg"), "{id}");
+        assert!(
+            html[at..]
+                .split("</figure>")
+                .next()
+                .unwrap()
+                .contains("<svg"),
+            "{id}"
+        );
     }
     assert!(!html.contains("<script") && !html.contains("src=\"http"));
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
@@ -497,4 +504,84 @@ fn run_with_rules_checks_the_report_with_the_exit_codes_of_check() {
         "{}",
         r.stderr
     );
+}
+
+#[test]
+fn the_verdicts_in_the_report_are_what_check_prints_for_it() {
+    // strict-example fails on purpose: exit 1 from run, and the same checks in report.json.
+    let tmp = tempfile::tempdir().unwrap();
+    let f = write_file(tmp.path(), "small.yaml", &Small::default().yaml());
+    let dir = tmp.path().join("out");
+    let cache = shared_cache().to_string_lossy().into_owned();
+    let r = axlelife_in(
+        tmp.path(),
+        &[
+            "run",
+            f.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+            "--cache-dir",
+            &cache,
+            "--rules",
+            "strict-example",
+        ],
+    );
+    assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
+    let report = dir.join("report.json");
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let c = axlelife_in(
+        tmp.path(),
+        &[
+            "check",
+            "--rules",
+            "strict-example",
+            report.to_str().unwrap(),
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(c.code, 1, "{}{}", c.stdout, c.stderr);
+    let check: Value = serde_json::from_str(&c.stdout).unwrap();
+    let v = &json["verdicts"];
+    assert_eq!(v["checks"], check["checks"]);
+    assert_eq!(v["summary"], check["summary"]);
+    assert_eq!(v["exit_code"], check["exit_code"]);
+    assert_eq!(v["rules_name"], check["rules_name"]);
+    assert!(v["summary"]["failed"].as_u64().unwrap() > 0);
+    // The readable reports carry the acceptance section with every check.
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(md.contains("## Acceptance: rules `"), "{md}");
+    assert!(html.contains("id=\"acceptance\""));
+    for ch in check["checks"].as_array().unwrap() {
+        let id = ch["rule_id"].as_str().unwrap();
+        assert!(md.contains(id) && html.contains(id), "{id}");
+    }
+    // Inputs, provenance and validity: one seed per condition never reads as converged, and
+    // a_ISO = 1 is explained (the small route has no lubrication).
+    assert_eq!(json["inputs"]["segments"].as_array().unwrap().len(), 1);
+    assert!(json["inputs"]["bearing"]["c0_n"].as_f64().unwrap() > 0.0);
+    assert_eq!(
+        json["provenance"]["model_revision"],
+        axlelife::route::MODEL_REVISION
+    );
+    assert_eq!(json["provenance"]["input_files"][0]["kind"], "route");
+    let conv = &json["validity"]["convergence"];
+    assert_ne!(conv["status"], "converged", "{conv}");
+    let notes = json["validity"]["notes"].to_string();
+    assert!(notes.contains("a_ISO = 1"), "{notes}");
+    assert!(md.contains("## Provenance") && md.contains("## Inputs"));
+    // Without rules: no verdicts, and the report says so.
+    let plain = run_route(&Small::default(), &[]);
+    assert!(plain.json.get("verdicts").is_none());
+    // The full command line is run-dependent: under timing only.
+    assert!(
+        plain.json["timing"]["command_line"]
+            .as_array()
+            .unwrap()
+            .len()
+            > 2
+    );
+    let before_timing = &plain.text[..plain.text.find("\"timing\"").unwrap()];
+    assert!(!before_timing.contains(plain.dir.path().to_str().unwrap()));
 }

@@ -37,6 +37,16 @@ pub(crate) fn check_and_print(
     junit: Option<&Path>,
 ) -> crate::Result<u8> {
     let outcome = rules::evaluate(set, report)?;
+    print_outcome(&outcome, format, junit)
+}
+
+/// Write the JUnit file if asked and print an evaluated outcome; returns the exit code.
+pub(crate) fn print_outcome(
+    outcome: &rules::Outcome,
+    format: Format,
+    junit: Option<&Path>,
+) -> crate::Result<u8> {
+    let outcome = outcome.clone();
     if let Some(p) = junit {
         rules::write_junit(&outcome, p)?;
     }

@@ -207,6 +207,7 @@ pub(crate) fn build_plan(
             simulated_s: stats.simulated_s,
             threads,
             corrupt_cache_entries: stats.corrupt.clone(),
+            command_line: std::env::args().collect(),
         },
     })
 }

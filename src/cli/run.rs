@@ -159,7 +159,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
     let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)
         .map_err(|e| with_segments(e, &inputs, &exp))?;
     bar.finish();
-    let report = route::aggregate::aggregate(
+    let mut report = route::aggregate::aggregate(
         &inputs,
         &exp,
         &results,
@@ -167,6 +167,19 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         threads,
         start.elapsed().as_secs_f64(),
     )?;
+    report.timing.command_line = std::env::args().collect();
+    // The verdicts go into the report (evaluated on it before they are added: no rule reads them).
+    let outcome = match &rules {
+        Some(set) => {
+            let o = crate::rules::evaluate(set, &report)?;
+            report.verdicts = Some(crate::report::signoff::verdicts(&o));
+            if let Some(p) = &mut report.provenance {
+                p.command = format!("{} --rules {}", p.command, o.rules_name);
+            }
+            Some(o)
+        }
+        None => None,
+    };
     crate::report::write_all(&report, &out)?;
     let worst = report.worst()?;
     println!(
@@ -183,8 +196,8 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         "wrote {}/report.json, report.md, report.html and tables",
         out.display()
     );
-    match &rules {
-        Some(set) => super::check::check_and_print(set, &report, a.format, a.junit.as_deref()),
+    match &outcome {
+        Some(o) => super::check::print_outcome(o, a.format, a.junit.as_deref()),
         None => Ok(super::EXIT_OK),
     }
 }

@@ -153,6 +153,10 @@ pub fn sample_report() -> Report {
         }],
         bearings: (0..8).map(bearing).collect(),
         worst_bearing: "axlebox2_right".into(),
+        verdicts: None,
+        inputs: None,
+        provenance: None,
+        validity: None,
         timing: Timing {
             wall_time_s: 1.0,
             simulated_s: 1.0,
@@ -160,6 +164,7 @@ pub fn sample_report() -> Report {
             corrupt_cache_entries: Vec::new(),
             conditions_simulated: 1,
             conditions_from_cache: 0,
+            command_line: Vec::new(),
         },
     }
 }

@@ -38,6 +38,7 @@ pub fn render(r: &Report) -> String {
     if let Some(text) = r.wheel_rail_summary() {
         let _ = write!(body, "<h2>Wheel–rail contact</h2><p>{}</p>", esc(&text));
     }
+    body.push_str(&super::signoff::html(r));
     body.push_str(&plots(r));
     // Table.
     body.push_str("<h2>Life per bearing</h2><table><tr><th>bearing</th><th>L10 km</th><th>L10 years</th><th>L_nm km</th><th>rainflow L10 km</th><th>ISO 281 L10 km</th><th>P_eq kN</th><th>peak outer load kN</th><th>peak stress MPa</th><th>S0</th></tr>");

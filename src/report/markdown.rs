@@ -91,6 +91,7 @@ pub fn render(r: &Report) -> String {
     if let Some(text) = r.wheel_rail_summary() {
         let _ = writeln!(s, "\n## Wheel–rail contact\n\n{text}");
     }
+    s.push_str(&super::signoff::markdown(r));
     let _ = writeln!(s, "\n## Conditions\n");
     let _ = writeln!(
         s,

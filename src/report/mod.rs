@@ -16,6 +16,7 @@ pub mod fixture;
 pub mod html;
 pub mod markdown;
 pub mod plot;
+pub mod signoff;
 pub mod tables;
 
 /// Write `report.json`, `report.md`, `report.html` and the tables (CSV and Parquet) into `dir`,

@@ -30,8 +30,225 @@ pub struct Report {
     pub bearings: Vec<BearingReport>,
     /// Id of the bearing with the smallest `l10_km`.
     pub worst_bearing: String,
+    // --- Sign-off sections (issue 20): all optional, absent in reports made before them. ---
+    /// The acceptance verdicts when the run was given rules (`run --rules`); the same checks
+    /// `axlelife check` prints for this report and rule set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verdicts: Option<Verdicts>,
+    /// What the life was computed from: segments, load states, polygon growth, bearing, vehicle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Inputs>,
+    /// Which tool, model and input files made the report (no wall-clock data: see `timing`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<Provenance>,
+    /// Limits of validity and convergence of the results.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validity: Option<Validity>,
     /// Run-dependent fields (wall time, cache use): not covered by byte identity.
     pub timing: Timing,
+}
+
+// ===== Sign-off section types (issue 20) =====
+
+/// Verdicts of a rule set on this report: the fields of `axlelife check --format json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Verdicts {
+    pub rules_name: String,
+    /// The rule file as given (path or built-in name).
+    pub rules_file: String,
+    pub summary: VerdictSummary,
+    /// 0 when no error-severity rule fails, 1 otherwise (the exit code of `check`).
+    pub exit_code: u8,
+    pub checks: Vec<VerdictCheck>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VerdictSummary {
+    pub checks: usize,
+    pub passed: usize,
+    pub failed: usize,
+    pub warnings: usize,
+}
+
+/// One rule at one scope.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VerdictCheck {
+    pub rule_id: String,
+    pub description: String,
+    pub metric: String,
+    pub unit: String,
+    /// `error` or `warning`.
+    pub severity: String,
+    pub scope: String,
+    pub target: String,
+    pub value: f64,
+    /// `min` or `max`.
+    pub comparator: String,
+    pub limit: f64,
+    /// Positive passes; absent when the limit is 0.
+    pub margin_pct: Option<f64>,
+    /// `pass`, `fail` or `warning`.
+    pub verdict: String,
+    pub source: String,
+}
+
+/// The inputs of the life, as the model used them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Inputs {
+    pub segments: Vec<SegmentInput>,
+    pub load_states: Vec<LoadStateInput>,
+    /// Polygon states of the reprofiling cycle: mileage since reprofiling, quadrature weight,
+    /// largest harmonic amplitude.
+    pub polygon_states: Vec<PolygonStateInput>,
+    /// The polygon growth orders as given in the route file.
+    pub polygon_growth: serde_json::Value,
+    pub bearing: BearingInput,
+    pub vehicle: VehicleInput,
+    pub track: String,
+    /// κ and e_C of ISO 281 (absent: not given, a_ISO = 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lubrication: Option<LubricationInput>,
+    pub simulation: SimulationInput,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentInput {
+    pub name: String,
+    pub length_km: f64,
+    pub speed_kmh: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curve_radius_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cant_mm: Option<f64>,
+    /// Irregularity: spectrum name (× scale) or measured file.
+    pub irregularity: String,
+    /// Dipped joints per km (0: none).
+    pub dipped_joints_per_km: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LoadStateInput {
+    pub name: String,
+    pub payload_kg: f64,
+    /// Share of the mileage, 0..1.
+    pub share: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonStateInput {
+    pub mileage_km: f64,
+    pub weight: f64,
+    pub max_amplitude_mm: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BearingInput {
+    pub name: String,
+    /// Basic dynamic radial load rating C, N, and where it comes from.
+    pub c_n: f64,
+    pub c_source: String,
+    /// Basic static radial load rating C0, N.
+    pub c0_n: f64,
+    pub c0_source: String,
+    pub rollers_per_row: u32,
+    pub pitch_diameter_mm: f64,
+    pub roller_mean_diameter_mm: f64,
+    pub roller_effective_length_mm: f64,
+    pub contact_angle_outer_deg: f64,
+    pub radial_clearance_um: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleInput {
+    pub name: String,
+    pub car_body_mass_kg: f64,
+    pub bogie_frame_mass_kg: f64,
+    pub wheelset_mass_kg: f64,
+    pub wheel_diameter_m: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LubricationInput {
+    pub kappa: f64,
+    pub ec: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationInput {
+    pub window_s: f64,
+    pub settle_s: f64,
+    pub output_rate_hz: f64,
+    pub seeds_per_condition: u32,
+}
+
+/// Where the report comes from. Deterministic: paths of the invocation and wall-clock data are
+/// under `timing`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    pub tool: String,
+    pub version: String,
+    pub model_revision: u32,
+    /// The command that made the report, with its result-relevant arguments (route by name).
+    pub command: String,
+    /// Every input file with the SHA-256 of its bytes (their combination: `input_digest`).
+    pub input_files: Vec<InputFile>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct InputFile {
+    /// `route`, `vehicle`, `bearing`, `track` or `segment <name>`.
+    pub kind: String,
+    /// Built-in name, or the file name as referenced.
+    pub name: String,
+    pub builtin: bool,
+    pub sha256: String,
+}
+
+/// Validity notes and the convergence verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Validity {
+    pub notes: Vec<ValidityNote>,
+    pub convergence: ConvergenceSummary,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ValidityNote {
+    /// Short key: `a_iso`, `life_methods`, `single_seed`, …
+    pub topic: String,
+    pub text: String,
+}
+
+/// Convergence over all bearings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ConvergenceSummary {
+    /// `converged`, `not_converged`, or `seed_spread_not_estimated` (one seed per condition:
+    /// the half-window spread alone cannot show convergence over the irregularity samples).
+    pub status: String,
+    /// Limit on either spread for `converged`, %.
+    pub limit_pct: f64,
+    pub seeds_per_condition: u32,
+    pub max_half_window_spread_pct: f64,
+    pub max_half_window_spread_bearing: String,
+    /// Absent with one seed per condition.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_seed_spread_pct: Option<f64>,
+    pub text: String,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -302,6 +519,9 @@ pub struct Timing {
     pub threads: usize,
     /// Cache entries that failed their checksum and were recomputed.
     pub corrupt_cache_entries: Vec<String>,
+    /// The full command line of the run (paths differ between runs of the same inputs).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub command_line: Vec<String>,
 }
 
 impl Report {

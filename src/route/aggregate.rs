@@ -37,6 +37,7 @@ use super::RouteInputs;
 use crate::bearing::{BearingGeometry, Raceway};
 use crate::fatigue::{fit_gpd, gpd_covariance, select_threshold};
 use crate::life::{self, RacewayRatings, RatingConstants};
+use crate::report::signoff;
 use crate::report::*;
 
 /// Text of the report's `method` field.
@@ -551,7 +552,7 @@ pub fn aggregate(
     let mut seeds: Vec<u64> = exp.conditions.iter().map(|c| c.seed).collect();
     seeds.sort_unstable();
     seeds.dedup();
-    Ok(Report {
+    let mut report = Report {
         schema_version: SCHEMA_VERSION,
         tool: ToolInfo {
             name: "axlelife".into(),
@@ -577,6 +578,10 @@ pub fn aggregate(
         conditions,
         bearings,
         worst_bearing,
+        verdicts: None,
+        inputs: Some(signoff::inputs(inputs, exp, &ratings)),
+        provenance: Some(signoff::provenance(inputs)),
+        validity: None,
         timing: Timing {
             wall_time_s,
             conditions_simulated: stats.simulated,
@@ -584,8 +589,11 @@ pub fn aggregate(
             simulated_s: stats.simulated_s,
             threads,
             corrupt_cache_entries: stats.corrupt.clone(),
+            command_line: Vec::new(),
         },
-    })
+    };
+    report.validity = Some(signoff::validity(&report, inputs));
+    Ok(report)
 }
 
 /// The extremes of a condition's eight wheels (None when the result has no wheel data).
