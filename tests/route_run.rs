@@ -585,3 +585,39 @@ fn the_verdicts_in_the_report_are_what_check_prints_for_it() {
     let before_timing = &plain.text[..plain.text.find("\"timing\"").unwrap()];
     assert!(!before_timing.contains(plain.dir.path().to_str().unwrap()));
 }
+
+#[test]
+fn progress_in_a_log_is_timestamped_lines_and_quiet_is_silent() {
+    let tmp = tempfile::tempdir().unwrap();
+    let f = write_file(tmp.path(), "small.yaml", &Small::default().yaml());
+    let run = |extra: &[&str]| {
+        let out = tmp.path().join("out");
+        let mut args = vec![
+            "run",
+            f.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--no-cache",
+        ];
+        args.extend_from_slice(extra);
+        let r = axlelife_in(tmp.path(), &args);
+        assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+        r
+    };
+    // stderr is a pipe here: plain lines, `2026-…T…Z condition 2/2 done, 9 s, ETA 0 s`.
+    let r = run(&[]);
+    let line = r
+        .stderr
+        .lines()
+        .find(|l| l.contains("condition 2/2 done"))
+        .unwrap_or_else(|| panic!("{}", r.stderr));
+    let (stamp, _) = line.split_once(' ').unwrap();
+    assert!(
+        stamp.len() == 20 && stamp.ends_with('Z') && stamp.as_bytes()[10] == b'T',
+        "{line}"
+    );
+    assert!(line.contains("ETA 0 s"), "{line}");
+    assert!(!r.stderr.contains('\r'));
+    let q = run(&["--quiet"]);
+    assert_eq!(q.stderr, "", "{}", q.stderr);
+}

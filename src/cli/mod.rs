@@ -10,6 +10,7 @@ mod irregularity;
 pub(crate) mod life;
 mod merge;
 mod plan;
+pub(crate) mod progress;
 mod psd;
 pub(crate) mod rainflow;
 mod run;

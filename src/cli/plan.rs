@@ -4,7 +4,7 @@
 //! then per interval aggregates the route report exactly as `run` does and evaluates the rules.
 //! Exit 0 when some interval passes every error-severity rule, 1 when none does, 2 on errors.
 
-use super::run::{threads_or_cores, Bar};
+use super::run::threads_or_cores;
 use crate::plan::{self, Plan, PLAN_KIND, PLAN_SCHEMA_VERSION};
 use crate::route::condition::ConditionResult;
 use crate::route::execute::execute;
@@ -81,7 +81,8 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{name}-plan")));
     let cache = a.exec.cache()?;
-    let bar = Bar::on_stderr();
+    let bar =
+        super::progress::Reporter::new(super::progress::Mode::detect(a.exec.quiet), "condition");
     // The longest interval uses every polygon state of the sweep: it names a failing condition.
     let last = sw.points.last().expect("at least one interval");
     let (results, stats) = execute(&sw.conditions, &sw.ids, cache.as_ref(), threads, &bar)

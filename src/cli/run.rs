@@ -2,13 +2,12 @@
 //! before any simulation), expands the route into conditions, simulates the ones not in the
 //! cache in parallel, aggregates and writes the report folder.
 
+use super::progress::{Mode, Reporter};
 use crate::route::cache::Cache;
-use crate::route::execute::{execute, Progress};
+use crate::route::execute::execute;
 use crate::{config::Validator, route, Error};
 use clap::Args;
-use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
-use std::sync::Mutex;
 use std::time::Instant;
 
 #[derive(Debug, Args)]
@@ -48,6 +47,9 @@ pub struct ExecArgs {
     /// Worker threads (default: available cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// No progress on stderr (otherwise a bar on a terminal, timestamped lines in a log).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 impl ExecArgs {
@@ -58,55 +60,6 @@ impl ExecArgs {
         } else {
             Some(Cache::open(&self.cache_dir)?)
         })
-    }
-}
-
-/// Progress line on stderr (only when stderr is a terminal): % of simulated time and ETA.
-pub(crate) struct Bar {
-    show: bool,
-    start: Instant,
-    last: Mutex<f64>,
-}
-
-impl Bar {
-    /// A bar that draws only when stderr is a terminal.
-    pub(crate) fn on_stderr() -> Self {
-        Bar {
-            show: std::io::stderr().is_terminal(),
-            start: Instant::now(),
-            last: Mutex::new(-1.0),
-        }
-    }
-
-    /// End the progress line.
-    pub(crate) fn finish(&self) {
-        if self.show {
-            eprintln!();
-        }
-    }
-}
-
-impl Progress for Bar {
-    fn update(&self, done: usize, total: usize, fraction: f64) {
-        if !self.show || total == 0 {
-            return;
-        }
-        let mut last = self.last.lock().expect("progress lock");
-        let now = self.start.elapsed().as_secs_f64();
-        if now - *last < 0.5 && done < total {
-            return;
-        }
-        *last = now;
-        let eta = if fraction > 0.0 {
-            format!("{:.0} s", now * (1.0 - fraction) / fraction)
-        } else {
-            "?".into()
-        };
-        eprint!(
-            "\r{done}/{total} conditions, {:5.1} %, elapsed {now:.0} s, ETA {eta}   ",
-            100.0 * fraction
-        );
-        let _ = std::io::stderr().flush();
     }
 }
 
@@ -155,7 +108,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         return Ok(super::EXIT_OK);
     }
     let cache = a.exec.cache()?;
-    let bar = Bar::on_stderr();
+    let bar = Reporter::new(Mode::detect(a.exec.quiet), "condition");
     let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)
         .map_err(|e| with_segments(e, &inputs, &exp))?;
     bar.finish();

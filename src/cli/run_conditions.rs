@@ -34,6 +34,9 @@ pub struct RunConditionsArgs {
     /// Print the shard's conditions with their costs and stop (no simulation).
     #[arg(long)]
     pub dry_run: bool,
+    /// No progress on stderr (otherwise a bar on a terminal, timestamped lines in a log).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Absolute form of a user path (before changing into the plan's directory).
@@ -96,7 +99,7 @@ pub fn run(a: RunConditionsArgs) -> crate::Result<u8> {
     let my_ids: Vec<String> = mine.iter().map(|&i| ids[i].clone()).collect();
     drop(plan);
     let cache = Cache::open(&store)?;
-    let bar = super::run::Bar::on_stderr();
+    let bar = super::progress::Reporter::new(super::progress::Mode::detect(a.quiet), "condition");
     let (_, stats) = execute(&conditions, &my_ids, Some(&cache), threads, &bar)?;
     bar.finish();
     println!(
