@@ -27,7 +27,7 @@ use std::process::ExitCode;
 #[derive(Debug, Parser)]
 #[command(
     name = "axlelife",
-    version,
+    version = version_text(),
     about = "Axle-box bearing life of high-speed trains from vehicle–track–bearing coupled dynamics",
     long_about = None
 )]
@@ -80,6 +80,29 @@ pub enum Command {
     /// Check that a store holds every condition of a conditions file (exit 2 naming the missing
     /// ones) and write each route's report as `run` does.
     Merge(merge::MergeArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to stdout.
+    Completions(CompletionsArgs),
+    /// Print the man page (roff) to stdout, e.g. `axlelife man > axlelife.1`.
+    Man,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CompletionsArgs {
+    /// The shell.
+    pub shell: clap_complete::Shell,
+}
+
+/// `0.1.0 (simulation-model revision 2)`: the revision decides whether cached conditions and
+/// committed reports match this build.
+pub fn version_text() -> &'static str {
+    static V: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    V.get_or_init(|| {
+        format!(
+            "{} (simulation-model revision {})",
+            crate::route::TOOL_VERSION,
+            crate::route::MODEL_REVISION
+        )
+    })
 }
 
 /// Process exit status: 0 ok, 1 a rule failed, 2 bad input or error.
@@ -134,6 +157,26 @@ pub fn main() -> ExitCode {
         Command::Conditions(a) => conditions::run(a),
         Command::RunConditions(a) => run_conditions::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Completions(a) => {
+            use clap::CommandFactory;
+            let mut cmd = Cli::command();
+            clap_complete::generate(a.shell, &mut cmd, "axlelife", &mut std::io::stdout());
+            Ok(EXIT_OK)
+        }
+        Command::Man => {
+            use clap::CommandFactory;
+            let mut out = Vec::new();
+            clap_mangen::Man::new(Cli::command())
+                .render(&mut out)
+                .map_err(|e| crate::Error::Other(format!("man page: {e}")))
+                .and_then(|()| {
+                    use std::io::Write;
+                    std::io::stdout()
+                        .write_all(&out)
+                        .map_err(|e| crate::Error::Other(format!("stdout: {e}")))
+                })
+                .map(|()| EXIT_OK)
+        }
     };
     match result {
         Ok(code) => ExitCode::from(code),

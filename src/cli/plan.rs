@@ -26,7 +26,8 @@ pub struct PlanArgs {
     /// Reprofiling intervals, km: START..END:STEP or a comma-separated list.
     #[arg(long, default_value = "50000..300000:25000")]
     pub intervals_km: String,
-    /// Output directory (default `reports/<route-name>-plan`).
+    /// Output folder (a directory, created if missing; default `reports/<route-name>-plan`):
+    /// plan.json, plan.md, plan.html, plan.csv, plan.parquet.
     #[arg(long)]
     pub out: Option<PathBuf>,
     // Cache (shared with `run`; a populated store works too) and threads.
@@ -80,6 +81,7 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{name}-plan")));
+    super::run::check_out_dir(&out)?;
     let cache = a.exec.cache()?;
     let bar =
         super::progress::Reporter::new(super::progress::Mode::detect(a.exec.quiet), "condition");

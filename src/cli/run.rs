@@ -14,7 +14,8 @@ use std::time::Instant;
 pub struct RunArgs {
     /// Route profile (built-in route name or path).
     pub route: String,
-    /// Output directory (default `reports/<route-name>`).
+    /// Output folder (a directory, created if missing; default `reports/<route-name>`): report.json,
+    /// report.md, report.html and the tables.
     #[arg(long)]
     pub out: Option<PathBuf>,
     #[command(flatten)]
@@ -96,17 +97,23 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         .unwrap_or_else(|| PathBuf::from("reports").join(&name));
     if a.dry_run {
         for (c, id) in exp.conditions.iter().zip(&exp.ids) {
+            let polygon: Vec<String> = c
+                .polygon
+                .iter()
+                .map(|h| crate::report::plot::fmt_tick(significant(h.amplitude_mm, 6)))
+                .collect();
             println!(
-                "{id} {} km/h payload {} kg polygon {:?} seed {}",
-                c.speed_kmh,
-                c.payload_kg,
-                c.polygon.iter().map(|h| h.amplitude_mm).collect::<Vec<_>>(),
+                "{id} {} km/h payload {} kg polygon [{}] mm seed {}",
+                crate::report::plot::fmt_tick(significant(c.speed_kmh, 6)),
+                crate::report::plot::fmt_tick(significant(c.payload_kg, 6)),
+                polygon.join(", "),
                 c.seed
             );
         }
         println!("{} conditions", exp.conditions.len());
         return Ok(super::EXIT_OK);
     }
+    check_out_dir(&out)?;
     let cache = a.exec.cache()?;
     let bar = Reporter::new(Mode::detect(a.exec.quiet), "condition");
     let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)
@@ -194,4 +201,27 @@ pub(crate) fn with_segments(
         what,
         detail: format!("{detail}; run for {}{more}", used[..shown].join("; ")),
     }
+}
+
+/// `x` rounded to `digits` significant digits (0.019999999999999997 → 0.02).
+pub(crate) fn significant(x: f64, digits: usize) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    format!("{x:.*e}", digits.saturating_sub(1))
+        .parse()
+        .unwrap_or(x)
+}
+
+/// `--out` must be a folder: an existing file there is an input error before anything runs.
+pub(crate) fn check_out_dir(out: &std::path::Path) -> crate::Result<()> {
+    if out.exists() && !out.is_dir() {
+        return Err(crate::error::InputError::new(
+            "--out names an existing file; the report is a folder (report.json, report.md, \
+             report.html, tables): give a directory path",
+        )
+        .value(out.display().to_string())
+        .into());
+    }
+    Ok(())
 }

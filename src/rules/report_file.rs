@@ -25,6 +25,9 @@ pub fn report_from_str(text: &str, origin: &Path) -> Result<Report, Error> {
         .in_file(origin)
         .into());
     }
+    if let Some(e) = maintenance_plan(text, origin) {
+        return Err(e);
+    }
     if !text.trim_start().starts_with('{') {
         return Err(InputError::new(format!(
             "not a report: expected a JSON object with `schema_version` {SCHEMA_VERSION}"
@@ -186,4 +189,23 @@ mod tests {
         assert_eq!(json_path_at(t, 3, 12).as_deref(), Some("d"));
         assert_eq!(json_path_at(t, 1, 1), None);
     }
+}
+
+/// A maintenance plan (`plan.json`) given where a report is expected: say so, instead of the
+/// message about the first field a report has and a plan lacks.
+fn maintenance_plan(text: &str, origin: &Path) -> Option<Error> {
+    #[derive(Deserialize)]
+    struct KindOnly {
+        kind: Option<String>,
+    }
+    let k: KindOnly = serde_json::from_str(text).ok()?;
+    (k.kind.as_deref() == Some(crate::plan::PLAN_KIND)).then(|| {
+        InputError::new(
+            "this is a maintenance plan (plan.json, from `axlelife plan`), not a route report: \
+             `check` reads the report.json of `axlelife run`; a plan already holds each \
+             interval's verdicts (see plan.md)",
+        )
+        .in_file(origin)
+        .into()
+    })
 }
