@@ -215,13 +215,30 @@ fn report_folder_is_complete_and_valid() {
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(md.contains("axlebox4_right"));
     // Tables: CSV and Parquet readable with the same rows.
-    for (stem, rows) in [("conditions", 2usize), ("bearings", 24), ("exceedance", 0)] {
+    for (stem, rows) in [
+        ("conditions", 2usize),
+        ("bearings", 8),
+        ("rows", 16),
+        ("exceedance", 0),
+    ] {
         let csv = std::fs::read_to_string(dir.join(format!("{stem}.csv"))).unwrap();
         let n_csv = csv.lines().count() - 1;
         let f = std::fs::File::open(dir.join(format!("{stem}.parquet"))).unwrap();
         use polars::prelude::*;
         let df = ParquetReader::new(f).finish().unwrap();
         assert_eq!(df.height(), n_csv, "{stem}");
+        // Missing values are nulls (empty CSV fields), never NaN; the Parquet footer names the
+        // input digest, the tool and the units.
+        assert!(!csv.contains("NaN"), "{stem}: {csv}");
+        let bytes = std::fs::read(dir.join(format!("{stem}.parquet"))).unwrap();
+        let digest = o.json["input_digest"].as_str().unwrap().as_bytes();
+        assert!(bytes.windows(digest.len()).any(|w| w == digest), "{stem}");
+        assert!(bytes.windows(9).any(|w| w == b"l10_km=km") || stem != "bearings");
+        if stem == "conditions" {
+            // Straight track: no curve radius, null in Parquet.
+            assert_eq!(df.column("curve_radius_m").unwrap().null_count(), 2);
+            assert!(csv.lines().next().unwrap().contains("seed_text"));
+        }
         if rows > 0 {
             assert_eq!(n_csv, rows, "{stem}");
         } else {

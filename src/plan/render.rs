@@ -271,10 +271,7 @@ pub fn table(p: &Plan) -> Table {
     };
     let mut t = Table::default()
         .f("interval_km", col(&|r| r.interval_km))
-        .u(
-            "passes",
-            p.intervals.iter().map(|r| r.passes as u64).collect(),
-        )
+        .b("passes", p.intervals.iter().map(|r| r.passes).collect())
         .s(
             "worst_bearing",
             p.intervals
@@ -291,13 +288,19 @@ pub fn table(p: &Plan) -> Table {
             "worst_damage_per_reprofiling_cycle",
             col(&|r| r.worst_damage_per_reprofiling_cycle),
         )
-        .f(
+        .of(
             "max_wheel_contact_loss_pct",
-            col(&|r| r.max_wheel_contact_loss_pct.unwrap_or(f64::NAN)),
+            p.intervals
+                .iter()
+                .map(|r| r.max_wheel_contact_loss_pct)
+                .collect(),
         )
-        .f(
+        .of(
             "mean_wheel_contact_loss_pct",
-            col(&|r| r.mean_wheel_contact_loss_pct.unwrap_or(f64::NAN)),
+            p.intervals
+                .iter()
+                .map(|r| r.mean_wheel_contact_loss_pct)
+                .collect(),
         )
         .u(
             "failed_rules",
@@ -312,17 +315,20 @@ pub fn table(p: &Plan) -> Table {
         .map(|r| r.rules.iter().map(|x| x.rule_id.clone()).collect())
         .unwrap_or_default();
     for (k, id) in ids.iter().enumerate() {
-        t = t.f(
+        t = t.of(
             &format!("margin_pct.{id}"),
-            col(&|r| {
-                r.rules
-                    .get(k)
-                    .and_then(|x| x.margin_pct)
-                    .unwrap_or(f64::NAN)
-            }),
+            p.intervals
+                .iter()
+                .map(|r| r.rules.get(k).and_then(|x| x.margin_pct))
+                .collect(),
         );
     }
-    t
+    t.report_meta(
+        &p.tool.version,
+        p.tool.model_revision,
+        &p.input_digest,
+        &p.route,
+    )
 }
 
 /// Write plan.json, plan.md, plan.html, plan.csv and plan.parquet into `dir`, each atomically.

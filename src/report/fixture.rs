@@ -153,6 +153,7 @@ pub fn sample_report() -> Report {
         }],
         bearings: (0..8).map(bearing).collect(),
         worst_bearing: "axlebox2_right".into(),
+        seeds_text: vec!["1".into()],
         verdicts: None,
         inputs: None,
         provenance: None,

@@ -31,6 +31,10 @@ pub struct Report {
     /// Id of the bearing with the smallest `l10_km`.
     pub worst_bearing: String,
     // --- Sign-off sections (issue 20): all optional, absent in reports made before them. ---
+    /// `seeds` as decimal strings: they exceed 2^53, where tools that read JSON numbers as
+    /// doubles lose digits.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seeds_text: Vec<String>,
     /// The acceptance verdicts when the run was given rules (`run --rules`); the same checks
     /// `axlelife check` prints for this report and rule set.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -1,7 +1,9 @@
 //! Tables of a report as CSV and Parquet (polars): conditions, per-bearing life, exceedance.
 //!
-//! CSV is written by hand (shortest round-trip floats, `,` separated, header line), Parquet with
-//! polars; both atomically.
+//! CSV is written by hand (shortest round-trip floats, `,` separated, header line, an empty
+//! field for a missing value), Parquet with polars (nulls, booleans, and key-value metadata:
+//! units, tool version, input digest); both atomically. Bearing rows and per-row rows are
+//! separate tables (`bearings`, `rows`).
 
 use super::{ConditionInfo, Report, WheelRailInfo};
 use crate::report_io::write_atomic;
@@ -12,20 +14,58 @@ use std::path::Path;
 #[derive(Debug, Clone, PartialEq)]
 pub enum Col {
     F64(Vec<f64>),
+    /// Floats with missing values (null in Parquet, empty in CSV).
+    OptF64(Vec<Option<f64>>),
     U64(Vec<u64>),
+    Bool(Vec<bool>),
     Str(Vec<String>),
 }
 
-/// A named-column table.
+/// A named-column table with Parquet key-value metadata.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Table {
     pub columns: Vec<(String, Col)>,
+    /// Written into the Parquet footer (`units`, `tool`, `input_digest`, …).
+    pub metadata: Vec<(String, String)>,
 }
 
 impl Table {
     pub fn f(mut self, name: &str, v: Vec<f64>) -> Self {
         self.columns.push((name.into(), Col::F64(v)));
         self
+    }
+    pub fn of(mut self, name: &str, v: Vec<Option<f64>>) -> Self {
+        self.columns.push((name.into(), Col::OptF64(v)));
+        self
+    }
+    pub fn b(mut self, name: &str, v: Vec<bool>) -> Self {
+        self.columns.push((name.into(), Col::Bool(v)));
+        self
+    }
+    /// Add a key-value metadata entry.
+    pub fn meta(mut self, key: &str, value: impl Into<String>) -> Self {
+        self.metadata.push((key.into(), value.into()));
+        self
+    }
+    /// The metadata every report table carries: tool, model revision, input digest, route, and
+    /// the units (from the column-name suffixes).
+    pub fn report_meta(
+        self,
+        tool_version: &str,
+        model_revision: u32,
+        digest: &str,
+        route: &str,
+    ) -> Self {
+        let units: Vec<String> = self
+            .columns
+            .iter()
+            .filter_map(|(n, _)| unit_of(n).map(|u| format!("{n}={u}")))
+            .collect();
+        self.meta("tool", format!("axlelife {tool_version}"))
+            .meta("model_revision", model_revision.to_string())
+            .meta("input_digest", digest)
+            .meta("route", route)
+            .meta("units", units.join(";"))
     }
     pub fn u(mut self, name: &str, v: Vec<u64>) -> Self {
         self.columns.push((name.into(), Col::U64(v)));
@@ -39,7 +79,9 @@ impl Table {
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, |(_, c)| match c {
             Col::F64(v) => v.len(),
+            Col::OptF64(v) => v.len(),
             Col::U64(v) => v.len(),
+            Col::Bool(v) => v.len(),
             Col::Str(v) => v.len(),
         })
     }
@@ -57,7 +99,13 @@ impl Table {
                 }
                 match c {
                     Col::F64(v) => out.push_str(&format!("{}", v[i])),
+                    Col::OptF64(v) => {
+                        if let Some(x) = v[i] {
+                            out.push_str(&format!("{x}"));
+                        }
+                    }
                     Col::U64(v) => out.push_str(&v[i].to_string()),
+                    Col::Bool(v) => out.push_str(if v[i] { "true" } else { "false" }),
                     Col::Str(v) => {
                         let s = &v[i];
                         if s.contains([',', '"', '\n']) {
@@ -83,13 +131,19 @@ impl Table {
             .iter()
             .map(|(n, c)| match c {
                 Col::F64(v) => Column::new(n.as_str().into(), v.clone()),
+                Col::OptF64(v) => Column::new(n.as_str().into(), v.clone()),
                 Col::U64(v) => Column::new(n.as_str().into(), v.clone()),
+                Col::Bool(v) => Column::new(n.as_str().into(), v.clone()),
                 Col::Str(v) => Column::new(n.as_str().into(), v.clone()),
             })
             .collect();
         let mut df = DataFrame::new_infer_height(cols).map_err(|e| Error::Other(e.to_string()))?;
         let mut buf = Vec::new();
+        let kv = (!self.metadata.is_empty()).then(|| {
+            polars::io::parquet::write::KeyValueMetadata::from_static(self.metadata.clone())
+        });
         ParquetWriter::new(&mut buf)
+            .with_key_value_metadata(kv)
             .finish(&mut df)
             .map_err(|e| Error::Other(e.to_string()))?;
         Ok(buf)
@@ -100,6 +154,29 @@ impl Table {
         write_atomic(&dir.join(format!("{stem}.csv")), self.to_csv().as_bytes())?;
         write_atomic(&dir.join(format!("{stem}.parquet")), &self.to_parquet()?)
     }
+}
+
+/// Unit of a column from its name's suffix (`_km` → km, `_n` → N, …).
+fn unit_of(name: &str) -> Option<&'static str> {
+    const SUFFIXES: [(&str, &str); 11] = [
+        ("_per_1000_km", "1/(1000 km)"),
+        ("_per_km", "1/km"),
+        ("_kmh", "km/h"),
+        ("_km", "km"),
+        ("_years", "a"),
+        ("_mpa", "MPa"),
+        ("_mm", "mm"),
+        ("_kg", "kg"),
+        ("_pct", "%"),
+        ("_n", "N"),
+        ("_s", "s"),
+    ];
+    let name = name.rsplit('.').next().unwrap_or(name);
+    SUFFIXES
+        .iter()
+        .find(|(s, _)| name.ends_with(s))
+        .map(|(_, u)| *u)
+        .or_else(|| name.ends_with("_m").then_some("m"))
 }
 
 /// The conditions table.
@@ -125,19 +202,17 @@ pub fn conditions(r: &Report) -> Table {
             c.iter().map(|x| x.polygon_amplitude_mm).collect(),
         )
         .u("seed", c.iter().map(|x| x.seed).collect())
+        // Seeds exceed 2^53: as text too, for tools that read every number as a double.
+        .s("seed_text", c.iter().map(|x| x.seed.to_string()).collect())
         .f("speed_kmh", c.iter().map(|x| x.speed_kmh).collect())
         .f("payload_kg", c.iter().map(|x| x.payload_kg).collect())
-        .f(
+        .of(
             "curve_radius_m",
-            c.iter()
-                .map(|x| x.curve_radius_m.unwrap_or(f64::NAN))
-                .collect(),
+            c.iter().map(|x| x.curve_radius_m).collect(),
         )
-        .f(
+        .of(
             "dipped_joint_spacing_m",
-            c.iter()
-                .map(|x| x.dipped_joint_spacing_m.unwrap_or(f64::NAN))
-                .collect(),
+            c.iter().map(|x| x.dipped_joint_spacing_m).collect(),
         )
         .f("weight_km", c.iter().map(|x| x.weight_km).collect())
         .f("simulated_s", c.iter().map(|x| x.simulated_s).collect())
@@ -145,56 +220,57 @@ pub fn conditions(r: &Report) -> Table {
             "max_damage_per_km",
             c.iter().map(|x| x.max_damage_per_km).collect(),
         )
-        .f("min_normal_force_n", wheel(c, |w| w.min_normal_force_n))
-        .f("max_normal_force_n", wheel(c, |w| w.max_normal_force_n))
-        .f("max_unloading_ratio", wheel(c, |w| w.max_unloading_ratio))
-        .f("max_contact_loss_pct", wheel(c, |w| w.max_contact_loss_pct))
+        .of("min_normal_force_n", wheel(c, |w| w.min_normal_force_n))
+        .of("max_normal_force_n", wheel(c, |w| w.max_normal_force_n))
+        .of("max_unloading_ratio", wheel(c, |w| w.max_unloading_ratio))
+        .of("max_contact_loss_pct", wheel(c, |w| w.max_contact_loss_pct))
 }
 
-/// A wheel–rail column of the conditions table (NaN for reports without wheel data).
-fn wheel(c: &[ConditionInfo], f: impl Fn(&WheelRailInfo) -> f64) -> Vec<f64> {
-    c.iter()
-        .map(|x| x.wheel_rail.as_ref().map_or(f64::NAN, &f))
-        .collect()
+/// A wheel–rail column of the conditions table (null for reports without wheel data).
+fn wheel(c: &[ConditionInfo], f: impl Fn(&WheelRailInfo) -> f64) -> Vec<Option<f64>> {
+    c.iter().map(|x| x.wheel_rail.as_ref().map(&f)).collect()
 }
 
-/// Per-bearing (and per-row) life table: one row per bearing and row (row 0 = whole bearing).
+/// Per-bearing life table: one row per bearing.
 pub fn bearings(r: &Report) -> Table {
-    let mut id = Vec::new();
-    let mut row = Vec::new();
-    let mut l10 = Vec::new();
-    let mut l10y = Vec::new();
-    let mut lnm = Vec::new();
-    let mut iso = Vec::new();
-    let mut rf = Vec::new();
-    let mut peq = Vec::new();
-    let mut peak = Vec::new();
-    let mut stress = Vec::new();
-    let mut s0 = Vec::new();
+    let b = &r.bearings;
+    let col = |f: fn(&super::BearingReport) -> f64| b.iter().map(f).collect::<Vec<f64>>();
+    Table::default()
+        .s("bearing", b.iter().map(|x| x.id.clone()).collect())
+        .f("l10_km", col(|x| x.l10_km))
+        .f("l10_years", col(|x| x.l10_years))
+        .f("lnm_km", col(|x| x.lnm_km))
+        .f("a_iso", col(|x| x.a_iso))
+        .f("l10_iso281_km", col(|x| x.l10_iso281_km))
+        .f("l10_rainflow_km", col(|x| x.l10_rainflow_km))
+        .f("p_eq_n", col(|x| x.p_eq_n))
+        .f(
+            "peak_outer_contact_load_n",
+            col(|x| x.peak_outer_contact_load_n),
+        )
+        .f(
+            "peak_contact_stress_mpa",
+            col(|x| x.peak_contact_stress_mpa),
+        )
+        .f("static_safety_s0", col(|x| x.static_safety_s0))
+        .f(
+            "half_window_spread_pct",
+            col(|x| x.convergence.half_window_spread_pct),
+        )
+}
+
+/// Per-row life table: one row per bearing and raceway row.
+pub fn rows(r: &Report) -> Table {
+    let (mut id, mut row, mut l10, mut l10y, mut peak, mut stress) =
+        (vec![], vec![], vec![], vec![], vec![], vec![]);
     for b in &r.bearings {
-        id.push(b.id.clone());
-        row.push(0);
-        l10.push(b.l10_km);
-        l10y.push(b.l10_years);
-        lnm.push(b.lnm_km);
-        iso.push(b.l10_iso281_km);
-        rf.push(b.l10_rainflow_km);
-        peq.push(b.p_eq_n);
-        peak.push(b.peak_outer_contact_load_n);
-        stress.push(b.peak_contact_stress_mpa);
-        s0.push(b.static_safety_s0);
         for rr in &b.rows {
             id.push(b.id.clone());
             row.push(rr.row as u64);
             l10.push(rr.l10_km);
             l10y.push(rr.l10_km / r.route.annual_km);
-            lnm.push(f64::NAN);
-            iso.push(f64::NAN);
-            rf.push(f64::NAN);
-            peq.push(f64::NAN);
             peak.push(rr.peak_outer_contact_load_n);
             stress.push(rr.peak_contact_stress_mpa);
-            s0.push(f64::NAN);
         }
     }
     Table::default()
@@ -202,13 +278,8 @@ pub fn bearings(r: &Report) -> Table {
         .u("row", row)
         .f("l10_km", l10)
         .f("l10_years", l10y)
-        .f("lnm_km", lnm)
-        .f("l10_iso281_km", iso)
-        .f("l10_rainflow_km", rf)
-        .f("p_eq_n", peq)
         .f("peak_outer_contact_load_n", peak)
         .f("peak_contact_stress_mpa", stress)
-        .f("static_safety_s0", s0)
 }
 
 /// Exceedance table: bearing, row, level, cycles.
@@ -236,9 +307,18 @@ pub fn exceedance(r: &Report) -> Table {
         .s("basis", basis)
 }
 
-/// Write the three tables into `dir`.
+/// Write the four tables into `dir`, each with the report's metadata.
 pub fn write_all(r: &Report, dir: &Path) -> crate::Result<()> {
-    conditions(r).write(dir, "conditions")?;
-    bearings(r).write(dir, "bearings")?;
-    exceedance(r).write(dir, "exceedance")
+    let meta = |t: Table| {
+        t.report_meta(
+            &r.tool.version,
+            r.tool.model_revision,
+            &r.input_digest,
+            &r.route.name,
+        )
+    };
+    meta(conditions(r)).write(dir, "conditions")?;
+    meta(bearings(r)).write(dir, "bearings")?;
+    meta(rows(r)).write(dir, "rows")?;
+    meta(exceedance(r)).write(dir, "exceedance")
 }

@@ -578,6 +578,7 @@ pub fn aggregate(
         conditions,
         bearings,
         worst_bearing,
+        seeds_text: Vec::new(),
         verdicts: None,
         inputs: Some(signoff::inputs(inputs, exp, &ratings)),
         provenance: Some(signoff::provenance(inputs)),
@@ -592,6 +593,7 @@ pub fn aggregate(
             command_line: Vec::new(),
         },
     };
+    report.seeds_text = report.seeds.iter().map(u64::to_string).collect();
     report.validity = Some(signoff::validity(&report, inputs));
     Ok(report)
 }

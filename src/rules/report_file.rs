@@ -177,20 +177,6 @@ fn json_path_at(text: &str, line: usize, column: usize) -> Option<String> {
     (!path.is_empty()).then_some(path)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::json_path_at;
-
-    #[test]
-    fn path_of_a_position() {
-        let t = "{\n  \"a\": {\"b\": [1, {\"c\": \"x\"}]},\n  \"d\": \"e\\\"\"\n}";
-        // Inside "c"'s value on line 2, and at the end of "d"'s value on line 3.
-        assert_eq!(json_path_at(t, 2, 26).as_deref(), Some("a.b[1].c"));
-        assert_eq!(json_path_at(t, 3, 12).as_deref(), Some("d"));
-        assert_eq!(json_path_at(t, 1, 1), None);
-    }
-}
-
 /// A maintenance plan (`plan.json`) given where a report is expected: say so, instead of the
 /// message about the first field a report has and a plan lacks.
 fn maintenance_plan(text: &str, origin: &Path) -> Option<Error> {
@@ -208,4 +194,18 @@ fn maintenance_plan(text: &str, origin: &Path) -> Option<Error> {
         .in_file(origin)
         .into()
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::json_path_at;
+
+    #[test]
+    fn path_of_a_position() {
+        let t = "{\n  \"a\": {\"b\": [1, {\"c\": \"x\"}]},\n  \"d\": \"e\\\"\"\n}";
+        // Inside "c"'s value on line 2, and at the end of "d"'s value on line 3.
+        assert_eq!(json_path_at(t, 2, 26).as_deref(), Some("a.b[1].c"));
+        assert_eq!(json_path_at(t, 3, 12).as_deref(), Some("d"));
+        assert_eq!(json_path_at(t, 1, 1), None);
+    }
 }
