@@ -169,7 +169,7 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
             from_cache: res.len(),
             ..Default::default()
         };
-        let report = route::aggregate::aggregate(
+        let mut report = route::aggregate::aggregate(
             inputs,
             &exp,
             &res,
@@ -177,6 +177,7 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
             threads,
             start.elapsed().as_secs_f64(),
         )?;
+        report.timing.command_line = std::env::args().collect();
         let dir = out.join(&r.name);
         crate::report::write_all(&report, &dir)?;
         let worst = report.worst()?;
