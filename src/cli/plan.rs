@@ -4,7 +4,7 @@
 //! then per interval aggregates the route report exactly as `run` does and evaluates the rules.
 //! Exit 0 when some interval passes every error-severity rule, 1 when none does, 2 on errors.
 
-use super::run::{threads_or_cores, Bar};
+use super::run::threads_or_cores;
 use crate::plan::{self, Plan, PLAN_KIND, PLAN_SCHEMA_VERSION};
 use crate::route::condition::ConditionResult;
 use crate::route::execute::execute;
@@ -26,7 +26,8 @@ pub struct PlanArgs {
     /// Reprofiling intervals, km: START..END:STEP or a comma-separated list.
     #[arg(long, default_value = "50000..300000:25000")]
     pub intervals_km: String,
-    /// Output directory (default `reports/<route-name>-plan`).
+    /// Output folder (a directory, created if missing; default `reports/<route-name>-plan`):
+    /// plan.json, plan.md, plan.html, plan.csv, plan.parquet.
     #[arg(long)]
     pub out: Option<PathBuf>,
     // Cache (shared with `run`; a populated store works too) and threads.
@@ -82,7 +83,8 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{name}-plan")));
     crate::report_io::check_output_dir(&out, "--out")?;
     let cache = a.exec.cache()?;
-    let bar = Bar::on_stderr();
+    let bar =
+        super::progress::Reporter::new(super::progress::Mode::detect(a.exec.quiet), "condition");
     // The longest interval uses every polygon state of the sweep: it names a failing condition.
     let last = sw.points.last().expect("at least one interval");
     let (results, stats) = execute(&sw.conditions, &sw.ids, cache.as_ref(), threads, &bar)
@@ -208,6 +210,7 @@ pub(crate) fn build_plan(
             simulated_s: stats.simulated_s,
             threads,
             corrupt_cache_entries: stats.corrupt.clone(),
+            command_line: std::env::args().collect(),
         },
     })
 }

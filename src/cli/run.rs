@@ -2,20 +2,20 @@
 //! before any simulation), expands the route into conditions, simulates the ones not in the
 //! cache in parallel, aggregates and writes the report folder.
 
+use super::progress::{Mode, Reporter};
 use crate::route::cache::Cache;
-use crate::route::execute::{execute, Progress};
+use crate::route::execute::execute;
 use crate::{route, Error};
 use clap::Args;
-use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
-use std::sync::Mutex;
 use std::time::Instant;
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Route profile (built-in route name or path).
     pub route: String,
-    /// Output directory (default `reports/<route-name>`).
+    /// Output folder (a directory, created if missing; default `reports/<route-name>`): report.json,
+    /// report.md, report.html and the tables.
     #[arg(long)]
     pub out: Option<PathBuf>,
     #[command(flatten)]
@@ -48,6 +48,9 @@ pub struct ExecArgs {
     /// Worker threads (default: available cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// No progress on stderr (otherwise a bar on a terminal, timestamped lines in a log).
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 impl ExecArgs {
@@ -58,55 +61,6 @@ impl ExecArgs {
         } else {
             Some(Cache::open(&self.cache_dir)?)
         })
-    }
-}
-
-/// Progress line on stderr (only when stderr is a terminal): % of simulated time and ETA.
-pub(crate) struct Bar {
-    show: bool,
-    start: Instant,
-    last: Mutex<f64>,
-}
-
-impl Bar {
-    /// A bar that draws only when stderr is a terminal.
-    pub(crate) fn on_stderr() -> Self {
-        Bar {
-            show: std::io::stderr().is_terminal(),
-            start: Instant::now(),
-            last: Mutex::new(-1.0),
-        }
-    }
-
-    /// End the progress line.
-    pub(crate) fn finish(&self) {
-        if self.show {
-            eprintln!();
-        }
-    }
-}
-
-impl Progress for Bar {
-    fn update(&self, done: usize, total: usize, fraction: f64) {
-        if !self.show || total == 0 {
-            return;
-        }
-        let mut last = self.last.lock().expect("progress lock");
-        let now = self.start.elapsed().as_secs_f64();
-        if now - *last < 0.5 && done < total {
-            return;
-        }
-        *last = now;
-        let eta = if fraction > 0.0 {
-            format!("{:.0} s", now * (1.0 - fraction) / fraction)
-        } else {
-            "?".into()
-        };
-        eprint!(
-            "\r{done}/{total} conditions, {:5.1} %, elapsed {now:.0} s, ETA {eta}   ",
-            100.0 * fraction
-        );
-        let _ = std::io::stderr().flush();
     }
 }
 
@@ -141,11 +95,16 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         .unwrap_or_else(|| PathBuf::from("reports").join(&name));
     if a.dry_run {
         for (c, id) in exp.conditions.iter().zip(&exp.ids) {
+            let polygon: Vec<String> = c
+                .polygon
+                .iter()
+                .map(|h| crate::report::plot::fmt_tick(significant(h.amplitude_mm, 6)))
+                .collect();
             println!(
-                "{id} {} km/h payload {} kg polygon {:?} seed {}",
-                c.speed_kmh,
-                c.payload_kg,
-                c.polygon.iter().map(|h| h.amplitude_mm).collect::<Vec<_>>(),
+                "{id} {} km/h payload {} kg polygon [{}] mm seed {}",
+                crate::report::plot::fmt_tick(significant(c.speed_kmh, 6)),
+                crate::report::plot::fmt_tick(significant(c.payload_kg, 6)),
+                polygon.join(", "),
                 c.seed
             );
         }
@@ -155,11 +114,11 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
     // The output folder must be usable before hours of simulation.
     crate::report_io::check_output_dir(&out, "--out")?;
     let cache = a.exec.cache()?;
-    let bar = Bar::on_stderr();
+    let bar = Reporter::new(Mode::detect(a.exec.quiet), "condition");
     let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)
         .map_err(|e| with_segments(e, &inputs, &exp))?;
     bar.finish();
-    let report = route::aggregate::aggregate(
+    let mut report = route::aggregate::aggregate(
         &inputs,
         &exp,
         &results,
@@ -167,6 +126,19 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         threads,
         start.elapsed().as_secs_f64(),
     )?;
+    report.timing.command_line = std::env::args().collect();
+    // The verdicts go into the report (evaluated on it before they are added: no rule reads them).
+    let outcome = match &rules {
+        Some(set) => {
+            let o = crate::rules::evaluate(set, &report)?;
+            report.verdicts = Some(crate::report::signoff::verdicts(&o));
+            if let Some(p) = &mut report.provenance {
+                p.command = format!("{} --rules {}", p.command, o.rules_name);
+            }
+            Some(o)
+        }
+        None => None,
+    };
     crate::report::write_all(&report, &out)?;
     let worst = report.worst()?;
     println!(
@@ -188,8 +160,8 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
             eprintln!("warning: {text}");
         }
     }
-    match &rules {
-        Some(set) => super::check::check_and_print(set, &report, a.format, a.junit.as_deref()),
+    match &outcome {
+        Some(o) => super::check::print_outcome(o, a.format, a.junit.as_deref()),
         None => Ok(super::EXIT_OK),
     }
 }
@@ -233,4 +205,14 @@ pub(crate) fn with_segments(
         what,
         detail: format!("{detail}; run for {}{more}", used[..shown].join("; ")),
     }
+}
+
+/// `x` rounded to `digits` significant digits (0.019999999999999997 → 0.02).
+pub(crate) fn significant(x: f64, digits: usize) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    format!("{x:.*e}", digits.saturating_sub(1))
+        .parse()
+        .unwrap_or(x)
 }

@@ -21,6 +21,8 @@ fn exceedance_table(scale: f64) -> Vec<ExceedancePoint> {
                 cycles_per_1000_km: per,
                 cycles_design_life: per * 2400.0,
                 basis: if k < 15 { "counted" } else { "tail_fit" }.into(),
+                level_lower_n: None,
+                level_upper_n: None,
             }
         })
         .collect()
@@ -153,6 +155,11 @@ pub fn sample_report() -> Report {
         bearings: (0..8).map(bearing).collect(),
         worst_bearing: "axlebox2_right".into(),
         numerical_health: None,
+        seeds_text: vec!["1".into()],
+        verdicts: None,
+        inputs: None,
+        provenance: None,
+        validity: None,
         timing: Timing {
             wall_time_s: 1.0,
             simulated_s: 1.0,
@@ -160,6 +167,7 @@ pub fn sample_report() -> Report {
             corrupt_cache_entries: Vec::new(),
             conditions_simulated: 1,
             conditions_from_cache: 0,
+            command_line: Vec::new(),
         },
         coverage: None,
         content_digest: None,

@@ -16,6 +16,8 @@ pub mod fixture;
 pub mod html;
 pub mod markdown;
 mod numerical;
+pub mod plot;
+pub mod signoff;
 pub mod tables;
 pub mod verify;
 

@@ -33,6 +33,24 @@ pub struct Report {
     /// Numerical health over all conditions (absent in reports before model revision 3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub numerical_health: Option<RouteNumericalHealth>,
+    // --- Sign-off sections (issue 20): all optional, absent in reports made before them. ---
+    /// `seeds` as decimal strings: they exceed 2^53, where tools that read JSON numbers as
+    /// doubles lose digits.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seeds_text: Vec<String>,
+    /// The acceptance verdicts when the run was given rules (`run --rules`); the same checks
+    /// `axlelife check` prints for this report and rule set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verdicts: Option<Verdicts>,
+    /// What the life was computed from: segments, load states, polygon growth, bearing, vehicle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inputs: Option<Inputs>,
+    /// Which tool, model and input files made the report (no wall-clock data: see `timing`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<Provenance>,
+    /// Limits of validity and convergence of the results.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validity: Option<Validity>,
     /// Run-dependent fields (wall time, cache use): not covered by byte identity.
     pub timing: Timing,
     /// What the report covers: the ids of its bearings and conditions (absent in reports
@@ -52,6 +70,209 @@ pub struct Report {
 pub struct Coverage {
     pub bearings: Vec<String>,
     pub conditions: Vec<String>,
+}
+
+// ===== Sign-off section types (issue 20) =====
+
+/// Verdicts of a rule set on this report: the fields of `axlelife check --format json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Verdicts {
+    pub rules_name: String,
+    /// The rule file as given (path or built-in name).
+    pub rules_file: String,
+    pub summary: VerdictSummary,
+    /// 0 when no error-severity rule fails, 1 otherwise (the exit code of `check`).
+    pub exit_code: u8,
+    pub checks: Vec<VerdictCheck>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VerdictSummary {
+    pub checks: usize,
+    pub passed: usize,
+    pub failed: usize,
+    pub warnings: usize,
+}
+
+/// One rule at one scope.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VerdictCheck {
+    pub rule_id: String,
+    pub description: String,
+    pub metric: String,
+    pub unit: String,
+    /// `error` or `warning`.
+    pub severity: String,
+    pub scope: String,
+    pub target: String,
+    pub value: f64,
+    /// `min` or `max`.
+    pub comparator: String,
+    pub limit: f64,
+    /// Positive passes; absent when the limit is 0.
+    pub margin_pct: Option<f64>,
+    /// `pass`, `fail` or `warning`.
+    pub verdict: String,
+    pub source: String,
+}
+
+/// The inputs of the life, as the model used them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Inputs {
+    pub segments: Vec<SegmentInput>,
+    pub load_states: Vec<LoadStateInput>,
+    /// Polygon states of the reprofiling cycle: mileage since reprofiling, quadrature weight,
+    /// largest harmonic amplitude.
+    pub polygon_states: Vec<PolygonStateInput>,
+    /// The polygon growth orders as given in the route file.
+    pub polygon_growth: serde_json::Value,
+    pub bearing: BearingInput,
+    pub vehicle: VehicleInput,
+    pub track: String,
+    /// κ and e_C of ISO 281 (absent: not given, a_ISO = 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lubrication: Option<LubricationInput>,
+    pub simulation: SimulationInput,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentInput {
+    pub name: String,
+    pub length_km: f64,
+    pub speed_kmh: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curve_radius_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cant_mm: Option<f64>,
+    /// Irregularity: spectrum name (× scale) or measured file.
+    pub irregularity: String,
+    /// Dipped joints per km (0: none).
+    pub dipped_joints_per_km: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LoadStateInput {
+    pub name: String,
+    pub payload_kg: f64,
+    /// Share of the mileage, 0..1.
+    pub share: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PolygonStateInput {
+    pub mileage_km: f64,
+    pub weight: f64,
+    pub max_amplitude_mm: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BearingInput {
+    pub name: String,
+    /// Basic dynamic radial load rating C, N, and where it comes from.
+    pub c_n: f64,
+    pub c_source: String,
+    /// Basic static radial load rating C0, N.
+    pub c0_n: f64,
+    pub c0_source: String,
+    pub rollers_per_row: u32,
+    pub pitch_diameter_mm: f64,
+    pub roller_mean_diameter_mm: f64,
+    pub roller_effective_length_mm: f64,
+    pub contact_angle_outer_deg: f64,
+    pub radial_clearance_um: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleInput {
+    pub name: String,
+    pub car_body_mass_kg: f64,
+    pub bogie_frame_mass_kg: f64,
+    pub wheelset_mass_kg: f64,
+    pub wheel_diameter_m: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LubricationInput {
+    pub kappa: f64,
+    pub ec: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationInput {
+    pub window_s: f64,
+    pub settle_s: f64,
+    pub output_rate_hz: f64,
+    pub seeds_per_condition: u32,
+}
+
+/// Where the report comes from. Deterministic: paths of the invocation and wall-clock data are
+/// under `timing`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    pub tool: String,
+    pub version: String,
+    pub model_revision: u32,
+    /// The command that made the report, with its result-relevant arguments (route by name).
+    pub command: String,
+    /// Every input file with the SHA-256 of its bytes (their combination: `input_digest`).
+    pub input_files: Vec<InputFile>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct InputFile {
+    /// `route`, `vehicle`, `bearing`, `track` or `segment <name>`.
+    pub kind: String,
+    /// Built-in name, or the file name as referenced.
+    pub name: String,
+    pub builtin: bool,
+    pub sha256: String,
+}
+
+/// Validity notes and the convergence verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Validity {
+    pub notes: Vec<ValidityNote>,
+    pub convergence: ConvergenceSummary,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ValidityNote {
+    /// Short key: `a_iso`, `life_methods`, `single_seed`, …
+    pub topic: String,
+    pub text: String,
+}
+
+/// Convergence over all bearings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ConvergenceSummary {
+    /// `converged`, `not_converged`, or `seed_spread_not_estimated` (one seed per condition:
+    /// the half-window spread alone cannot show convergence over the irregularity samples).
+    pub status: String,
+    /// Limit on either spread for `converged`, %.
+    pub limit_pct: f64,
+    pub seeds_per_condition: u32,
+    pub max_half_window_spread_pct: f64,
+    pub max_half_window_spread_bearing: String,
+    /// Absent with one seed per condition.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_seed_spread_pct: Option<f64>,
+    pub text: String,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -220,8 +441,69 @@ pub struct TailFit {
     pub xi: f64,
     /// Cycles per km with a peak above the threshold.
     pub rate_per_km: f64,
-    /// Peak roller load reached once (on average) in the design life, N.
+    /// Peak roller load reached once (on average) in the design life by the fitted GPD, N (may
+    /// exceed `bound_n`: the tabulated tail never does).
     pub level_once_in_design_life_n: f64,
+    // --- Tail diagnostics (issue 20); absent in reports made before them. ---
+    /// How the threshold was chosen.
+    #[serde(default)]
+    pub threshold_method: String,
+    /// Whether the chosen threshold passed the parameter-stability test (false: no candidate did
+    /// and the highest fitted one is used).
+    #[serde(default)]
+    pub threshold_stable: bool,
+    /// Level exceeded by 10 % of the cycles: the upper edge of the bulk, N.
+    #[serde(default)]
+    pub bulk_upper_n: f64,
+    /// The candidate thresholds of the diagnostic, ascending.
+    #[serde(default)]
+    pub candidates: Vec<TailCandidate>,
+    /// Observed (unweighted) cycle peaks above the threshold in the simulated windows.
+    #[serde(default)]
+    pub excesses: f64,
+    /// Physical upper bound of the roller load, N: the tail is never tabulated above it.
+    #[serde(default)]
+    pub bound_n: f64,
+    /// What the bound is.
+    #[serde(default)]
+    pub bound_basis: String,
+    /// Highest tabulated tail level, N: the once-in-the-design-life level, or the bound when
+    /// that lies below it.
+    #[serde(default)]
+    pub tail_end_n: f64,
+    /// Cycles the fitted GPD puts above `bound_n` in the design life (0 for a tail bounded
+    /// below it): above 1 the fit extrapolates into loads the bearing cannot carry statically.
+    #[serde(default)]
+    pub cycles_above_bound_design_life: f64,
+    /// Upper end of the fitted distribution u − σ/ξ for ξ < 0, N (absent: unbounded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub endpoint_n: Option<f64>,
+    /// Design mileage over the simulated distance that represents it (the route-weighted
+    /// record): how far the tail extrapolates in return period.
+    #[serde(default)]
+    pub extrapolation_factor: f64,
+    /// Confidence level of `level_lower_n` / `level_upper_n` in the tail rows, %.
+    #[serde(default)]
+    pub confidence_pct: f64,
+}
+
+/// One candidate threshold of the tail's parameter-stability / mean-excess diagnostic.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TailCandidate {
+    pub threshold_n: f64,
+    /// Share of the cycles with a peak above the threshold, %.
+    pub exceeded_pct: f64,
+    /// Observed cycle peaks above the threshold.
+    pub excesses: f64,
+    /// Mean excess over the threshold, N (linear in the threshold where the GPD holds).
+    pub mean_excess_n: f64,
+    pub xi: f64,
+    /// Standard error of ξ (absent when the likelihood is not regular there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub xi_se: Option<f64>,
+    /// Modified scale σ − ξ u, N (constant above a threshold where the GPD holds).
+    pub sigma_star_n: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -241,6 +523,12 @@ pub struct ExceedancePoint {
     pub cycles_design_life: f64,
     /// `counted` inside the simulated range, `tail_fit` extrapolated (GPD).
     pub basis: String,
+    /// Tail rows: confidence band of the level at these cycles (delta method on the fit's σ, ξ;
+    /// the sampling of the simulated record only, not the model), N; capped at the bound.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub level_lower_n: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub level_upper_n: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -275,6 +563,9 @@ pub struct Timing {
     pub threads: usize,
     /// Cache entries that failed their checksum and were recomputed.
     pub corrupt_cache_entries: Vec<String>,
+    /// The full command line of the run (paths differ between runs of the same inputs).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub command_line: Vec<String>,
 }
 
 impl Report {
