@@ -51,7 +51,8 @@ fn committed_examples_match_this_build_and_the_route_files() {
 
 #[test]
 fn committed_examples_give_the_verdicts_reports_readme_states() {
-    // run --rules multiple-unit-guideline: no failure (3 warnings) → exit 0.
+    // run --rules multiple-unit-guideline: no failure (1 warning: the 10 kN exceedance
+    // placeholder; model revision 4) → exit 0.
     let r = common::axlelife(&[
         "check",
         "reports/reference-hsr/report.json",
@@ -61,24 +62,23 @@ fn committed_examples_give_the_verdicts_reports_readme_states() {
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     assert!(
         r.stdout
-            .contains("31 checks, 28 passed, 0 failed, 3 warnings"),
+            .contains("31 checks, 30 passed, 0 failed, 1 warnings"),
         "{}",
         r.stdout
     );
     let report = read("reports/reference-hsr/report.json");
-    assert_eq!(report["worst_bearing"], "axlebox3_left");
+    assert_eq!(report["worst_bearing"], "axlebox2_right");
     // The plan's recommendation.
     let plan = read("reports/reference-hsr-plan/plan.json");
-    assert_eq!(plan["recommended_interval_km"], 150000.0);
-    assert_eq!(
-        plan["limiting_rules"],
-        serde_json::json!(["polygon-fatigue-stress"])
-    );
+    // Model revision 4: every error rule passes up to the sweep's end (revision 2: 150 000 km,
+    // limited by polygon-fatigue-stress through the undamped bearing's impact peaks).
+    assert_eq!(plan["recommended_interval_km"], 300000.0);
+    assert_eq!(plan["limiting_rules"], serde_json::json!([]));
     let md = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reports/reference-hsr/report.md"),
     )
     .unwrap();
-    assert!(md.contains("axlebox3_left"));
+    assert!(md.contains("axlebox2_right"));
 }
 
 #[test]
