@@ -124,3 +124,28 @@ fn simulate_bad_input() {
     .bad_input(&["--duration-s", "settle_s"]);
     axlelife(&["simulate", "no-such-case", "--out", o]).bad_input(&["no-such-case"]);
 }
+
+#[test]
+fn a_curve_no_equilibrium_can_take_is_refused_before_simulating() {
+    // 250 m at 450 km/h without cant: 62.5 m/s² uncompensated, far beyond the 4.58 m/s² the
+    // paper vehicle can carry. Refused at the case's speed line in well under a second (no
+    // static solve is attempted).
+    let dir = tempfile::tempdir().unwrap();
+    let case = common::write_file(
+        dir.path(),
+        "tight.yaml",
+        "name: tight\nmodel: vehicle\nvehicle: crh-paper\ntrack: crts2-slab\n\
+         bearing: tbu-130x240x160\nspeed_kmh: 450\nduration_s: 0.2\nsettle_s: 0.1\n\
+         curve: {radius_m: 250, cant_mm: 0}\n",
+    );
+    let t = std::time::Instant::now();
+    let r = axlelife(&[
+        "simulate",
+        case.to_str().unwrap(),
+        "--out",
+        dir.path().join("out").to_str().unwrap(),
+    ]);
+    r.bad_input(&["tight.yaml:6", "speed_kmh", "uncompensated lateral acceleration 62.50"]);
+    assert!(t.elapsed().as_secs_f64() < 10.0, "{:?}", t.elapsed());
+    assert!(!dir.path().join("out").exists());
+}

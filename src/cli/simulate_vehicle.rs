@@ -122,6 +122,30 @@ pub fn run(
     };
     let bearing =
         config::load_referenced::<BearingSpec, _>("bearing", bearing_ref, loaded, "bearing")?.value;
+    // A curve that no steady equilibrium can take is refused before the static solve (the same
+    // limit as for route segments, `route::max_uncompensated_acceleration`).
+    if let Some(c) = &case.curve {
+        let limit = crate::route::max_uncompensated_acceleration(vehicle);
+        let acc = crate::route::uncompensated_acceleration(
+            case.speed_kmh,
+            c.radius_m,
+            c.cant_mm,
+            vehicle.wheel_rail.contact_spacing_m,
+        );
+        if acc.abs() > limit {
+            return Err(config::field_error(
+                loaded,
+                "speed_kmh",
+                crate::error::num(case.speed_kmh),
+                format!(
+                    "uncompensated lateral acceleration {acc:.2} m/s² in the {} m curve with {} mm \
+                     cant is beyond what the wheel–rail contact can carry ({limit:.2} m/s² for this \
+                     vehicle): there is no steady curving equilibrium",
+                    c.radius_m, c.cant_mm
+                ),
+            ));
+        }
+    }
     let names = channel_names_for(&bearing);
     let mut record = Vec::new();
     for (i, ch) in case.output.channels.iter().enumerate() {

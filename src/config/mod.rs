@@ -171,7 +171,8 @@ pub fn load<T: DeserializeOwned + Validate>(
         }
         if !Path::new(name_or_path).exists() {
             return Err(InputError::new(format!(
-                "no built-in {kind} of that name and no such file; built-in {kind}s: {}",
+                "no built-in {kind} of that name and no such file; built-in {}: {}",
+                plural(kind),
                 builtin_names(kind).join(", ")
             ))
             .value(name_or_path)
@@ -209,7 +210,8 @@ pub fn load_referenced<T: DeserializeOwned + Validate, R>(
             format!("no such file ({resolved})")
         } else {
             format!(
-                "no built-in {kind} of that name and no such file; built-in {kind}s: {}",
+                "no built-in {kind} of that name and no such file; built-in {}: {}",
+                plural(kind),
                 builtin_names(kind).join(", ")
             )
         };
@@ -316,5 +318,14 @@ mod tests {
             err.to_string().contains("unknown field `roller_colour`"),
             "{err}"
         );
+    }
+}
+
+/// "bearings", "rules" (not "ruless"): the plural of a component kind in messages.
+fn plural(kind: &str) -> String {
+    if kind.ends_with('s') {
+        kind.to_string()
+    } else {
+        format!("{kind}s")
     }
 }
