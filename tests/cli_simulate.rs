@@ -136,7 +136,8 @@ fn a_curve_no_equilibrium_can_take_is_refused_before_simulating() {
         "tight.yaml",
         "name: tight\nmodel: vehicle\nvehicle: crh-paper\ntrack: crts2-slab\n\
          bearing: tbu-130x240x160\nspeed_kmh: 450\nduration_s: 0.2\nsettle_s: 0.1\n\
-         curve: {radius_m: 250, cant_mm: 0}\n",
+         curve: {radius_m: 250, cant_mm: 0}\n\
+         output: {rate_hz: 1000, channels: [axlebox1_left_radial_force_n]}\n",
     );
     let t = std::time::Instant::now();
     let r = axlelife(&[
