@@ -146,7 +146,11 @@ fn a_curve_no_equilibrium_can_take_is_refused_before_simulating() {
         "--out",
         dir.path().join("out").to_str().unwrap(),
     ]);
-    r.bad_input(&["tight.yaml:6", "speed_kmh", "uncompensated lateral acceleration 62.50"]);
+    r.bad_input(&[
+        "tight.yaml:6",
+        "speed_kmh",
+        "uncompensated lateral acceleration 62.50",
+    ]);
     assert!(t.elapsed().as_secs_f64() < 10.0, "{:?}", t.elapsed());
     assert!(!dir.path().join("out").exists());
 }

@@ -273,6 +273,15 @@ pub fn schemas() -> Vec<(&'static str, String)> {
     ]
 }
 
+/// "bearings", "rules" (not "ruless"): the plural of a component kind in messages.
+fn plural(kind: &str) -> String {
+    if kind.ends_with('s') {
+        kind.to_string()
+    } else {
+        format!("{kind}s")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -318,14 +327,5 @@ mod tests {
             err.to_string().contains("unknown field `roller_colour`"),
             "{err}"
         );
-    }
-}
-
-/// "bearings", "rules" (not "ruless"): the plural of a component kind in messages.
-fn plural(kind: &str) -> String {
-    if kind.ends_with('s') {
-        kind.to_string()
-    } else {
-        format!("{kind}s")
     }
 }
