@@ -223,3 +223,10 @@ fn mutated_seeds_run_without_panic() {
         }
     }
 }
+
+#[test]
+fn regression_numeric_csv_extremes_mean_overflow() {
+    // Loads 1e308, 1.797e308, 0: finite, with a finite span, but (from + to)/2 overflowed to
+    // inf in the cycle mean (found by fuzz/smoke.sh within 1136 executions). Halves first now.
+    axlelife::fuzzing::numeric_csv_extremes(&[0x40, 0x60, 0x05]);
+}

@@ -144,7 +144,8 @@ impl RangeMeanMatrix {
 impl CycleSink for RangeMeanMatrix {
     #[inline(always)]
     fn cycle(&mut self, from: f64, to: f64, count: f64) {
-        self.0.add((to - from).abs(), 0.5 * (from + to), count);
+        // Halves first: from + to overflows for finite extremes near ±f64::MAX.
+        self.0.add((to - from).abs(), 0.5 * from + 0.5 * to, count);
     }
 }
 

@@ -85,7 +85,10 @@ impl Cycle {
     }
     /// (from + to)/2.
     pub fn mean(&self) -> f64 {
-        0.5 * (self.from + self.to)
+        // Halves first: (from + to) overflows for two finite extremes near ±f64::MAX (found by
+        // the numeric_csv_extremes fuzz target: 1e308 and 1.797e308), while halving is exact and
+        // commutes with rounding, so the result is bit-identical everywhere else.
+        0.5 * self.from + 0.5 * self.to
     }
 }
 
