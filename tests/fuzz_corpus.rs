@@ -230,3 +230,11 @@ fn regression_numeric_csv_extremes_mean_overflow() {
     // inf in the cycle mean (found by fuzz/smoke.sh within 1136 executions). Halves first now.
     axlelife::fuzzing::numeric_csv_extremes(&[0x40, 0x60, 0x05]);
 }
+
+#[test]
+fn regression_numeric_csv_extremes_subnormal_bins() {
+    // Loads 0, −0, 1e-320: a subnormal span whose bins (width span/7 or span/10) are subnormal,
+    // where placing a cycle lost its precision and put it outside (found by fuzz/smoke.sh).
+    // Such widths are refused now.
+    axlelife::fuzzing::numeric_csv_extremes(&[0x00, 0x12, 0xdd]);
+}

@@ -230,9 +230,16 @@ pub(crate) fn binning_axes(
     };
     // The axes must be usable: positive finite widths (a width below the span's resolution
     // would put every cycle outside).
+    // Subnormal widths (below f64::MIN_POSITIVE ≈ 2.2e-308) are refused too: there the
+    // arithmetic that places a cycle in its bin loses its relative precision (the
+    // numeric_csv_extremes fuzz target put a cycle of a 1e-320 series outside its bins).
     for ax in [&axes.0, &axes.1] {
         let top = ax.lo + ax.n as f64 * ax.width;
-        if !(ax.width > 0.0 && ax.width.is_finite() && top.is_finite() && top > ax.lo) {
+        if !(ax.width >= f64::MIN_POSITIVE
+            && ax.width.is_finite()
+            && top.is_finite()
+            && top > ax.lo)
+        {
             return Err(InputError::new(
                 "gives bins narrower than the resolution of the series' values",
             )
