@@ -15,12 +15,18 @@ wheelset:
   mass_kg: 1627                                           # Table 1
   inertia_kg_m2: {roll: 825, pitch: 132, yaw: 830}        # Table 1 (pitch = spin axis)
   wheel_diameter_m: 0.92                                  # Table 1: rolling-circle diameter
+  # Rigid wheelsets, as in the paper's (Zhai-type) model. crh-paper-flexible is the same car
+  # with elastic axles (bending modes to 2 kHz); see docs/model-and-validation.md for what
+  # they change.
 axle_box:
   # DEFAULT: cast axle-box housing with outer ring, covers and seals of a 130 x 240 bearing;
   # 60 kg is typical of CRH2/CRH380 axle boxes (not given in the paper).
   mass_kg: 60
   # DEFAULT: solid-cylinder estimate m (R_o² + R_i²)/2 with R_o = 0.17 m, R_i = 0.12 m.
   pitch_inertia_kg_m2: 1.3
+  # DEFAULT: about the longitudinal and vertical axes (the box's tilt on the bearing), hollow
+  # cylinder m (3(R_o² + R_i²) + L²)/12 with L = 0.26 m (housing length along the axle): 0.98.
+  tilt_inertia_kg_m2: 0.98
   # DEFAULT, UNVERIFIED: rotary-arm positioning node of a CRH-type axle box, in parallel with the
   # primary coil spring. Table 1's 0.92 MN/m longitudinal is the coil spring alone; with it only,
   # the wheelset yaw stiffness is so low that the model hunts below 250 km/h. 12 MN/m

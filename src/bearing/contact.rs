@@ -294,6 +294,18 @@ impl RingDisplacement {
     }
 }
 
+/// Tilt (misalignment) of the inner ring's axis relative to the outer ring's: the slopes of the
+/// inner ring's radial displacement along the bearing's axial coordinate, rad (small angles).
+/// A rigid ring that tilts so also moves axially by −r·(slope · e_r) at radius r: with the
+/// tapered rows' contact angle this is what gives a double-row bearing its moment stiffness.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RingTilt {
+    /// d(horizontal displacement)/d(axial coordinate).
+    pub horizontal: f64,
+    /// d(vertical displacement)/d(axial coordinate).
+    pub vertical: f64,
+}
+
 /// Running state that sets the body forces on the rollers.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Operating {
@@ -313,6 +325,9 @@ pub struct BearingEvaluation {
     pub angles: [Vec<f64>; 2],
     /// Force that the rollers exert on the inner ring: [horizontal, vertical, axial], N.
     pub force_on_inner: [f64; 3],
+    /// Generalised force of the rollers on the inner ring conjugate to its tilt
+    /// [`RingTilt`] [horizontal, vertical], N·m: the bearing's moment on the journal.
+    pub moment_on_inner: [f64; 2],
     /// Tangent stiffness −∂F/∂d, N/m, symmetric (row-major 3×3), when requested.
     pub stiffness: [[f64; 3]; 3],
     /// Per roller, the last solution (u, w) = (δ_o^(1/9), δ_i^(1/9)) of its contact law: the
@@ -329,6 +344,7 @@ impl BearingEvaluation {
             ],
             angles: [vec![0.0; z], vec![0.0; z]],
             force_on_inner: [0.0; 3],
+            moment_on_inner: [0.0; 2],
             stiffness: [[0.0; 3]; 3],
             warm: [vec![[0.0; 2]; z], vec![[0.0; 2]; z]],
         }
@@ -357,6 +373,13 @@ pub struct BearingModel {
     sin_e: f64,
     /// Normal clearance per roller, (C_r/2) cos α_e.
     normal_clearance: f64,
+    /// Per row, ∂δ/∂(tilt · e_r): the lever of a tilt on the roller's approach,
+    /// a_k cos α_e − s_k R_c sin α_e with a_k the row's axial position (row 1 outboard, −e) and
+    /// R_c the cup contact radius. Both rows' levers point away from the bearing centre by
+    /// e cos α_e + R_c sin α_e: the O (back-to-back) arrangement's pressure-centre spread.
+    tilt_lever: [f64; 2],
+    /// Per row, the axial position a_k of the roller centres, m.
+    row_axial: [f64; 2],
 }
 
 /// Axial sign of each row in eq. 9: row 1 closes with +δ_a, row 2 with −δ_a.
@@ -376,7 +399,14 @@ impl BearingModel {
                 base_angle[row].push(a);
             }
         }
+        let (cos_e, sin_e) = (geometry.alpha_outer.cos(), geometry.alpha_outer.sin());
+        let row_axial = ROW_AXIAL_SIGN.map(|s| -s * geometry.row_offset);
+        let tilt_lever = [0, 1].map(|k| {
+            row_axial[k] * cos_e - ROW_AXIAL_SIGN[k] * geometry.cup_contact_radius * sin_e
+        });
         BearingModel {
+            tilt_lever,
+            row_axial,
             law: RollerContactLaw::new(&geometry),
             cos_e: geometry.alpha_outer.cos(),
             sin_e: geometry.alpha_outer.sin(),
@@ -422,6 +452,39 @@ impl BearingModel {
         with_stiffness: bool,
         out: &mut BearingEvaluation,
     ) {
+        let rate = d_dot.map(|v| (v, RingTilt::default()));
+        self.evaluate_tilted(
+            d,
+            &RingTilt::default(),
+            rate.as_ref().map(|(v, t)| (*v, t)),
+            cage_angle,
+            op,
+            with_stiffness,
+            out,
+        )
+    }
+
+    /// [`BearingModel::evaluate_damped`] with the inner ring also tilted by `tilt` (and tilting
+    /// at the rate given with the velocity): each row's roller centres sit at their axial
+    /// position a_k, so a tilt moves them radially by a_k·tilt and, at the cup contact radius,
+    /// axially (see [`RingTilt`]). Fills [`BearingEvaluation::moment_on_inner`]. With zero tilt
+    /// the forces are bit-identical to the untilted evaluation. **Stated simplification:** the
+    /// tilt acts on each roller as a whole (its approach at the roller's centre); the load
+    /// distribution along a tilted roller (edge loading) is not modelled, as the roller has no
+    /// slices.
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate_tilted(
+        &self,
+        d: &RingDisplacement,
+        tilt: &RingTilt,
+        d_dot: Option<(&RingDisplacement, &RingTilt)>,
+        cage_angle: [f64; 2],
+        op: &Operating,
+        with_stiffness: bool,
+        out: &mut BearingEvaluation,
+    ) {
+        let tilt_rate = d_dot.map(|(_, t)| *t);
+        let d_dot = d_dot.map(|(v, _)| v);
         let beta = self.geometry.contact_damping;
         let fc = self.geometry.centrifugal_force(op.cage_angular_speed);
         let weight = if op.gravity {
@@ -430,8 +493,11 @@ impl BearingModel {
             0.0
         };
         let mut f = [0.0; 3];
+        let mut m = [0.0; 2];
         let mut kmat = [[0.0; 3]; 3];
         for row in 0..2 {
+            let lever = self.tilt_lever[row];
+            let a_k = self.row_axial[row];
             let (sc, cc) = cage_angle[row].sin_cos();
             let s_ax = ROW_AXIAL_SIGN[row];
             let axial_part = s_ax * d.axial * self.sin_e - self.normal_clearance;
@@ -444,13 +510,17 @@ impl BearingModel {
                 let (bc, bs) = (self.base_cos[row][j], self.base_sin[row][j]);
                 let cphi = cc * bc - sc * bs;
                 let sphi = sc * bc + cc * bs;
-                let delta = (d.vertical * cphi + d.horizontal * sphi) * self.cos_e + axial_part;
+                let delta = (d.vertical * cphi + d.horizontal * sphi) * self.cos_e
+                    + axial_part
+                    + lever * (tilt.vertical * cphi + tilt.horizontal * sphi);
                 let f_rad = fc - weight * cphi;
                 let mut r = self.law.loads_warm(delta, f_rad, &mut warm[j]);
                 if let Some(v) = d_dot {
                     if r.stiffness > 0.0 && beta > 0.0 {
-                        let rate =
-                            (v.vertical * cphi + v.horizontal * sphi) * self.cos_e + axial_rate;
+                        let tr = tilt_rate.unwrap_or_default();
+                        let rate = (v.vertical * cphi + v.horizontal * sphi) * self.cos_e
+                            + axial_rate
+                            + lever * (tr.vertical * cphi + tr.horizontal * sphi);
                         let qe = (r.outer + beta * r.stiffness * rate).max(0.0);
                         let qi = (self.law.a * qe - self.law.b * f_rad).max(0.0);
                         r = RollerLoad {
@@ -466,6 +536,10 @@ impl BearingModel {
                 f[0] += -r.outer * g[0] + f_rad * sphi;
                 f[1] += -r.outer * g[1] + f_rad * cphi;
                 f[2] += -r.outer * g[2];
+                // Conjugate to the tilt: −Q_e ∂δ/∂tilt + the body force's moment F_rad a_k e_r.
+                let arm = -r.outer * lever + f_rad * a_k;
+                m[0] += arm * sphi;
+                m[1] += arm * cphi;
                 if with_stiffness && r.stiffness > 0.0 {
                     for (p, kp) in kmat.iter_mut().enumerate() {
                         for (q, kpq) in kp.iter_mut().enumerate() {
@@ -478,6 +552,7 @@ impl BearingModel {
             }
         }
         out.force_on_inner = f;
+        out.moment_on_inner = m;
         if with_stiffness {
             out.stiffness = kmat;
         }

@@ -34,6 +34,12 @@ pub struct BearingGeometry {
     pub row_phase: f64,
     /// Stiffness-proportional contact damping β, s (c = β dQ/dδ per loaded roller).
     pub contact_damping: f64,
+    /// Axial distance of each row's roller centres from the bearing centre, m (half the row
+    /// spacing).
+    pub row_offset: f64,
+    /// Radius of the roller–cup contact (pitch radius plus the roller's radius along the cup
+    /// normal), m: the lever arm of the axial part of a tilt.
+    pub cup_contact_radius: f64,
     pub youngs_modulus: f64,
     pub poisson_ratio: f64,
     /// Catalogue ratings (whole bearing), N, when given.
@@ -59,6 +65,10 @@ impl BearingGeometry {
             roller_mass: s.roller_mass_kg,
             row_phase: s.row_phase_deg * deg,
             contact_damping: s.contact_damping_s,
+            row_offset: 0.5 * s.row_spacing_mm.unwrap_or(0.5 * s.width_mm) * mm,
+            cup_contact_radius: 0.5
+                * (s.pitch_diameter_mm + s.roller_mean_diameter_mm * (s.contact_angle_outer_deg * deg).cos())
+                * mm,
             youngs_modulus: s.material.youngs_modulus_gpa * 1e9,
             poisson_ratio: s.material.poisson_ratio,
             catalogue_c: s

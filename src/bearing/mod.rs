@@ -12,7 +12,9 @@ pub mod geometry;
 pub mod quasi_static;
 pub mod stress;
 
-pub use contact::{BearingEvaluation, BearingModel, Operating, RingDisplacement, RollerLoad};
+pub use contact::{
+    BearingEvaluation, BearingModel, Operating, RingDisplacement, RingTilt, RollerLoad,
+};
 pub use geometry::BearingGeometry;
 pub use quasi_static::{solve, AppliedLoad, Solution};
 pub use stress::{LineContactStress, Raceway};

@@ -48,6 +48,11 @@ pub struct BearingSpec {
     /// axle box's vertical mode on the bearing (~1.5 kHz) a damping ratio βω/2 ≈ 0.05.
     #[serde(default = "default_contact_damping_s")]
     pub contact_damping_s: f64,
+    /// Axial distance between the roller centres of the two rows, mm: the lever arm of the
+    /// bearing's moment (tilt) stiffness. Default: half the overall width, the spacing of two
+    /// rows that share the width equally (a 160 mm wide TBU: 80 mm).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub row_spacing_mm: Option<f64>,
     /// Roller and ring material.
     pub material: MaterialSpec,
     /// Catalogue load ratings; when given they replace the values computed from the geometry.
@@ -169,6 +174,18 @@ impl Validate for BearingSpec {
         v.range("row_phase_deg", self.row_phase_deg, -360.0, 360.0);
         // Up to 10× Krämer's upper value; beyond, the contact would be overdamped at 1 kHz.
         v.range("contact_damping_s", self.contact_damping_s, 0.0, 2.5e-4);
+        v.optional("row_spacing_mm", self.row_spacing_mm, |v, f, x| {
+            if v.finite(f, x) && self.width_mm.is_finite() && !(x > 0.0 && x < self.width_mm) {
+                v.fail(
+                    f,
+                    x,
+                    format!(
+                        "must be above 0 and below width_mm = {} (both rows sit inside the width)",
+                        self.width_mm
+                    ),
+                );
+            }
+        });
         v.item("material", &self.material);
         if let Some(c) = &self.catalogue {
             v.nested("catalogue", |v| {

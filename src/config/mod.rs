@@ -52,6 +52,11 @@ pub const BUILTINS: &[Builtin] = &[
     ),
     builtin!("vehicle", "crh-paper", "profiles/vehicles/crh-paper.yaml"),
     builtin!(
+        "vehicle",
+        "crh-paper-flexible",
+        "profiles/vehicles/crh-paper-flexible.yaml"
+    ),
+    builtin!(
         "case",
         "wheelset-smooth",
         "profiles/cases/wheelset-smooth.yaml"

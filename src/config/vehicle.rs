@@ -46,6 +46,61 @@ pub struct WheelsetSpec {
     pub inertia_kg_m2: Inertia3,
     /// Nominal rolling-circle diameter of a new wheel, m.
     pub wheel_diameter_m: f64,
+    /// The wheelset as an elastic axle (Timoshenko beam) carrying rigid wheels and discs: its
+    /// free–free bending modes join the rigid wheelset's coordinates. Absent: a rigid wheelset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flexible: Option<FlexibleWheelsetSpec>,
+}
+
+/// An elastic axle with rigid bodies on it, symmetric about the wheelset's centre.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FlexibleWheelsetSpec {
+    /// Axle steel: Young's modulus, GPa.
+    pub youngs_modulus_gpa: f64,
+    pub poisson_ratio: f64,
+    pub density_kg_m3: f64,
+    /// Modal damping ratio of every bending mode (structural damping of the axle and its
+    /// shrink fits).
+    pub modal_damping_ratio: f64,
+    /// Bending modes up to this frequency are kept, Hz (at least 1500).
+    pub max_mode_frequency_hz: f64,
+    /// Axle sections from the centre outwards (mirrored on the other half): each runs from the
+    /// previous section's `to_m` (the first from 0) to its own `to_m`, m from the centre.
+    pub axle_sections: Vec<AxleSectionSpec>,
+    /// Each wheel, a rigid disc at its rolling circle (± half the contact spacing).
+    pub wheel: AttachedBodySpec,
+    /// Further rigid bodies on the axle (brake discs, gear wheels), each at its own position.
+    #[serde(default)]
+    pub discs: Vec<PlacedBodySpec>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AxleSectionSpec {
+    /// Outer end of the section, m from the axle centre.
+    pub to_m: f64,
+    pub outer_diameter_mm: f64,
+    /// Bore of a hollow axle, mm (0: solid).
+    #[serde(default)]
+    pub inner_diameter_mm: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AttachedBodySpec {
+    pub mass_kg: f64,
+    /// Moment of inertia about a diameter (the axis of the bending rotation), kg·m².
+    pub diametral_inertia_kg_m2: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PlacedBodySpec {
+    /// Position along the axle from its centre, m (signed: positive towards the left wheel).
+    pub y_m: f64,
+    pub mass_kg: f64,
+    pub diametral_inertia_kg_m2: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -55,6 +110,12 @@ pub struct AxleBoxSpec {
     pub mass_kg: f64,
     /// Pitch moment of inertia about the axle, kg·m² (the box may nod about the journal).
     pub pitch_inertia_kg_m2: f64,
+    /// Moment of inertia about the longitudinal and vertical axes through the bearing centre,
+    /// kg·m²: the box's tilt on the bearing (roll and yaw), resisted by the bearing's moment
+    /// stiffness. Default: the pitch inertia (a short thick housing has three similar
+    /// inertias).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tilt_inertia_kg_m2: Option<f64>,
     /// Stiffness of the axle-box guidance (rotary arm, tie rod or positioning node) between box
     /// and bogie frame, in parallel with the primary spring, N/m.
     pub guidance_stiffness_n_per_m: Directional,
@@ -142,6 +203,27 @@ impl Validate for VehicleSpec {
         v.item("secondary_suspension", &self.secondary_suspension);
         v.item("geometry", &self.geometry);
         v.item("wheel_rail", &self.wheel_rail);
+        if let Some(f) = &self.wheelset.flexible {
+            let end = f.axle_sections.last().map_or(0.0, |a| a.to_m);
+            let need = 0.5 * self.geometry.journal_spacing_m;
+            if end.is_finite() && need.is_finite() && end < need {
+                v.fail(
+                    "wheelset.flexible.axle_sections",
+                    format!("ending at {end} m"),
+                    format!(
+                        "must reach the bearing centres at half the journal spacing, {need} m"
+                    ),
+                );
+            }
+            let b = 0.5 * self.wheel_rail.contact_spacing_m;
+            if b.is_finite() && need.is_finite() && b >= need {
+                v.fail(
+                    "wheel_rail.contact_spacing_m",
+                    self.wheel_rail.contact_spacing_m,
+                    "must be below geometry.journal_spacing_m for a flexible wheelset (outboard journals)",
+                );
+            }
+        }
     }
 }
 
@@ -165,6 +247,61 @@ impl Validate for WheelsetSpec {
         v.positive("mass_kg", self.mass_kg);
         v.item("inertia_kg_m2", &self.inertia_kg_m2);
         v.range("wheel_diameter_m", self.wheel_diameter_m, 0.3, 1.5);
+        if let Some(f) = &self.flexible {
+            v.item("flexible", f);
+        }
+    }
+}
+
+impl Validate for FlexibleWheelsetSpec {
+    fn validate(&self, v: &mut Validator) {
+        v.range("youngs_modulus_gpa", self.youngs_modulus_gpa, 50.0, 500.0);
+        v.open_range("poisson_ratio", self.poisson_ratio, 0.0, 0.5);
+        v.range("density_kg_m3", self.density_kg_m3, 1000.0, 20000.0);
+        v.range("modal_damping_ratio", self.modal_damping_ratio, 0.0, 0.2);
+        v.range("max_mode_frequency_hz", self.max_mode_frequency_hz, 1500.0, 5000.0);
+        if self.axle_sections.is_empty() {
+            v.fail("axle_sections", "[]", "needs at least one section");
+        }
+        let mut prev = 0.0;
+        for (i, a) in self.axle_sections.iter().enumerate() {
+            v.nested(format!("axle_sections[{i}]"), |v| {
+                if v.finite("to_m", a.to_m) && !(a.to_m > prev && a.to_m <= 3.0) {
+                    v.fail(
+                        "to_m",
+                        a.to_m,
+                        format!("must be above the previous section's end ({prev} m) and at most 3 m"),
+                    );
+                }
+                v.range("outer_diameter_mm", a.outer_diameter_mm, 20.0, 600.0);
+                if v.finite("inner_diameter_mm", a.inner_diameter_mm)
+                    && !(a.inner_diameter_mm >= 0.0 && a.inner_diameter_mm < 0.9 * a.outer_diameter_mm)
+                {
+                    v.fail(
+                        "inner_diameter_mm",
+                        a.inner_diameter_mm,
+                        format!(
+                            "must be at least 0 and below 0.9 × outer_diameter_mm = {}",
+                            0.9 * a.outer_diameter_mm
+                        ),
+                    );
+                }
+            });
+            prev = a.to_m;
+        }
+        v.nested("wheel", |v| {
+            v.positive("mass_kg", self.wheel.mass_kg);
+            v.non_negative("diametral_inertia_kg_m2", self.wheel.diametral_inertia_kg_m2);
+        });
+        for (i, d) in self.discs.iter().enumerate() {
+            v.nested(format!("discs[{i}]"), |v| {
+                if v.finite("y_m", d.y_m) && d.y_m.abs() > prev {
+                    v.fail("y_m", d.y_m, format!("must lie on the axle (|y| ≤ {prev} m)"));
+                }
+                v.positive("mass_kg", d.mass_kg);
+                v.non_negative("diametral_inertia_kg_m2", d.diametral_inertia_kg_m2);
+            });
+        }
     }
 }
 
@@ -172,6 +309,9 @@ impl Validate for AxleBoxSpec {
     fn validate(&self, v: &mut Validator) {
         v.positive("mass_kg", self.mass_kg);
         v.positive("pitch_inertia_kg_m2", self.pitch_inertia_kg_m2);
+        v.optional("tilt_inertia_kg_m2", self.tilt_inertia_kg_m2, |v, f, x| {
+            v.positive(f, x)
+        });
         v.nested("guidance_stiffness_n_per_m", |v| {
             directional(v, &self.guidance_stiffness_n_per_m, false)
         });

@@ -10,7 +10,7 @@
 //! the rollers move counter-clockwise on the left and clockwise on the right, so the cage angle is
 //! −ω_c t on the left and +ω_c t on the right.
 
-use crate::bearing::{BearingEvaluation, BearingModel, Operating, RingDisplacement};
+use crate::bearing::{BearingEvaluation, BearingModel, Operating, RingDisplacement, RingTilt};
 
 /// Horizontal bearing axis in vehicle x, per side (0 left, 1 right).
 pub const HORIZONTAL_SIGN: [f64; 2] = [-1.0, 1.0];
@@ -68,6 +68,67 @@ pub fn journal_force_damped(
     let v = d_dot.map(|v| to_bearing(side, v));
     model.evaluate_damped(&to_bearing(side, d), v.as_ref(), [c, c], op, false, out);
     to_vehicle(side, out.force_on_inner)
+}
+
+/// Journal-minus-box slope [dx/dy, dz/dy] (vehicle frame, rad) → bearing ring tilt: the
+/// bearing's axial coordinate is ±y and its horizontal axis ±x (see [`to_bearing`]).
+#[inline]
+pub fn tilt_to_bearing(side: usize, slope: [f64; 2]) -> RingTilt {
+    RingTilt {
+        horizontal: HORIZONTAL_SIGN[side] * AXIAL_SIGN[side] * slope[0],
+        vertical: AXIAL_SIGN[side] * slope[1],
+    }
+}
+
+/// The bearing's moment on the inner ring (conjugate to [`RingTilt`]) → the generalised force
+/// conjugate to the journal slope [dx/dy, dz/dy] in vehicle coordinates, N·m (the map is its own
+/// transpose: every factor is ±1).
+#[inline]
+pub fn moment_to_vehicle(side: usize, m: [f64; 2]) -> [f64; 2] {
+    [
+        HORIZONTAL_SIGN[side] * AXIAL_SIGN[side] * m[0],
+        AXIAL_SIGN[side] * m[1],
+    ]
+}
+
+/// Force and slope-conjugate moment of one axle-box bearing on its journal, vehicle frame.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct JournalLoad {
+    /// Force on the journal [x, y, z], N (the box receives the opposite).
+    pub force: [f64; 3],
+    /// Generalised force conjugate to the journal-minus-box slope [dx/dy, dz/dy], N·m.
+    pub moment: [f64; 2],
+}
+
+/// [`journal_force_damped`] with the journal's slope relative to the box's bore: `slope` =
+/// [dx/dy, dz/dy] of the journal minus the box's, and its rate (with `d_dot`).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn journal_load(
+    model: &BearingModel,
+    side: usize,
+    d: [f64; 3],
+    slope: [f64; 2],
+    rate: Option<([f64; 3], [f64; 2])>,
+    cage_angle: f64,
+    op: &Operating,
+    out: &mut BearingEvaluation,
+) -> JournalLoad {
+    let c = CAGE_SIGN[side] * cage_angle;
+    let v = rate.map(|(v, s)| (to_bearing(side, v), tilt_to_bearing(side, s)));
+    model.evaluate_tilted(
+        &to_bearing(side, d),
+        &tilt_to_bearing(side, slope),
+        v.as_ref().map(|(a, b)| (a, b)),
+        [c, c],
+        op,
+        false,
+        out,
+    );
+    JournalLoad {
+        force: to_vehicle(side, out.force_on_inner),
+        moment: moment_to_vehicle(side, out.moment_on_inner),
+    }
 }
 
 #[cfg(test)]

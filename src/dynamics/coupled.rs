@@ -10,7 +10,7 @@
 //! State layout: vehicle DOFs first, then per bogie window and rail the vertical rail DOFs, then
 //! per bogie window and rail the lateral/torsional rail DOFs.
 
-use super::axlebox::journal_force_damped;
+use super::axlebox::journal_load;
 use super::bodies::{apply, gather, point_motion};
 use super::contact::hertz_force;
 use super::excitation_input::{RailProfile, WheelProfile};
@@ -195,6 +195,9 @@ pub struct CoupledModel {
     pub lateral_force: [[[f64; 2]; 2]; 2],
     /// Last evaluation: force of each bearing on its journal, vehicle frame [x, y, z], N.
     pub journal_forces: [[f64; 3]; 8],
+    /// Last evaluation: each bearing's moment on its journal, conjugate to the journal-minus-box
+    /// slope [dx/dy, dz/dy], N·m.
+    pub journal_moments: [[f64; 2]; 8],
     /// Outer-raceway position numbers, −Z/2..Z/2.
     positions: Vec<i64>,
     /// Scratch mode shapes.
@@ -240,7 +243,7 @@ impl CoupledModel {
                 next += nl;
             }
         }
-        let mut mass = layout.mb.mass_diagonal(base);
+        let mut mass = layout.mass_diagonal(base);
         for _ in 0..4 {
             mass.extend(track_v.masses());
         }
@@ -277,11 +280,22 @@ impl CoupledModel {
                         ["left", "right"][s]
                     ),
                     c: 0.0,
-                    head: vec![(
-                        layout.mb.bodies[layout.idx.wheelsets[i][j]].dofs[1]
-                            .expect("wheelsets have a lateral DOF"),
-                        1.0,
-                    )],
+                    head: {
+                        let mut h = vec![(
+                            layout.mb.bodies[layout.idx.wheelsets[i][j]].dofs[1]
+                                .expect("wheelsets have a lateral DOF"),
+                            1.0,
+                        )];
+                        // A bending mode's section rotation σ at the wheel moves the contact
+                        // point (R below the axis) laterally by R σ.
+                        if let Some(fl) = &layout.flex {
+                            let r = layout.geo.wheel_radius;
+                            for (k, c) in fl.modes.contact.iter().enumerate() {
+                                h.push((fl.start[i][j] + k, r * c[s].slope));
+                            }
+                        }
+                        h
+                    },
                     block_start: l_off[i][s],
                     block: vec![0.0; ny + nt],
                 }
@@ -310,6 +324,7 @@ impl CoupledModel {
             normal_force: [[[0.0; 2]; 2]; 2],
             lateral_force: [[[0.0; 2]; 2]; 2],
             journal_forces: [[0.0; 3]; 8],
+            journal_moments: [[0.0; 2]; 8],
             bearing_fault: None,
         }
     }
@@ -409,8 +424,13 @@ impl CoupledModel {
                 // Roll: the left contact (y = +b) rises by b·θ.
                 shift(3, (hl - hr) / (2.0 * b));
                 for (s, sign) in SIDE_SIGN.iter().enumerate() {
-                    if let Some(q) = l.mb.bodies[l.idx.boxes[i][j][s]].dofs[2] {
+                    let bx = &l.mb.bodies[l.idx.boxes[i][j][s]];
+                    if let Some(q) = bx.dofs[2] {
                         x[q] += rise + sign * 0.5 * (hl - hr) * l.geo.dj / b;
+                    }
+                    // The box's bore starts aligned with the rolled journal.
+                    if let Some(q) = bx.dofs[3] {
+                        x[q] += (hl - hr) / (2.0 * b);
                     }
                 }
             }
@@ -444,8 +464,9 @@ impl Dynamics for CoupledModel {
     fn forces(&mut self, t: f64, x: &[f64], v: &[f64], f: &mut [f64]) {
         f.fill(0.0);
         self.bearing_fault = None;
-        // Vehicle suspensions and gravity.
+        // Vehicle suspensions, the wheelsets' bending modes, and gravity.
         self.layout.mb.add_element_forces(x, v, f);
+        self.layout.add_modal_forces(x, v, f);
         self.layout
             .add_body_acceleration(self.p.curve.body_acceleration(self.p.speed), f);
         // Track windows' own forces.
@@ -470,28 +491,59 @@ impl Dynamics for CoupledModel {
                 let w = &self.layout.mb.bodies[self.layout.idx.wheelsets[i][j]];
                 let qw = gather(w, x);
                 let vw = gather(w, v);
+                // Elastic modes of this wheelset: vertical-plane then longitudinal-plane
+                // coordinates (empty for a rigid wheelset).
+                let (nm, m0) = self
+                    .layout
+                    .flex
+                    .as_ref()
+                    .map_or((0, 0), |fl| (fl.modes(), fl.start[i][j]));
+                let (qv, qh) = x[m0..m0 + 2 * nm].split_at(nm);
+                let (vv, vh) = v[m0..m0 + 2 * nm].split_at(nm);
                 // Bearings: journal at (0, ±d_j, 0) of the wheelset.
                 for (s, &side) in SIDE_SIGN.iter().enumerate() {
                     let bx = &self.layout.mb.bodies[self.layout.idx.boxes[i][j][s]];
                     let qb = gather(bx, x);
                     let vb = gather(bx, v);
                     let rj = [0.0, side * geo.dj, 0.0];
+                    // Journal motion: rigid wheelset plus bending (x, z and the section's slopes
+                    // dx/dy, dz/dy); the box's bore tilts with its yaw (dx/dy = −ψ) and roll
+                    // (dz/dy = φ).
+                    let mut e = [0.0; 8];
+                    if let Some(fl) = &self.layout.flex {
+                        for (k, p) in fl.modes.journal.iter().enumerate() {
+                            let p = p[s];
+                            e[0] += qh[k] * p.w;
+                            e[1] += qh[k] * p.slope;
+                            e[2] += qv[k] * p.w;
+                            e[3] += qv[k] * p.slope;
+                            e[4] += vh[k] * p.w;
+                            e[5] += vh[k] * p.slope;
+                            e[6] += vv[k] * p.w;
+                            e[7] += vv[k] * p.slope;
+                        }
+                    }
                     let uj = point_motion(&qw, &rj);
-                    let d = [uj[0] - qb[0], uj[1] - qb[1], uj[2] - qb[2]];
+                    let d = [uj[0] + e[0] - qb[0], uj[1] - qb[1], uj[2] + e[2] - qb[2]];
+                    let slope = [-qw[5] + e[1] + qb[5], qw[3] + e[3] - qb[3]];
                     // Small rotations: the journal's velocity is the same linear map of the
                     // wheelset's velocities.
                     let ujd = point_motion(&vw, &rj);
-                    let d_dot = [ujd[0] - vb[0], ujd[1] - vb[1], ujd[2] - vb[2]];
+                    let d_dot = [ujd[0] + e[4] - vb[0], ujd[1] - vb[1], ujd[2] + e[6] - vb[2]];
+                    let slope_dot = [-vw[5] + e[5] + vb[5], vw[3] + e[7] - vb[3]];
                     let k = Self::bearing_index(i, j, s);
-                    let fj = journal_force_damped(
+                    let load = journal_load(
                         &self.bearing,
                         s,
                         d,
-                        Some(d_dot),
+                        slope,
+                        Some((d_dot, slope_dot)),
                         cage,
                         &op,
                         &mut self.bearings[k],
                     );
+                    let fj = load.force;
+                    let [gx, gz] = load.moment;
                     // O(1) guard: a non-finite or absurd force; the first fault is kept.
                     let sum = fj[0].abs() + fj[1].abs() + fj[2].abs();
                     if self.bearing_fault.is_none() && (sum.is_nan() || sum > BEARING_FORCE_LIMIT_N)
@@ -499,8 +551,27 @@ impl Dynamics for CoupledModel {
                         self.bearing_fault = Some(BearingFault { k, d, force: fj });
                     }
                     self.journal_forces[k] = fj;
+                    self.journal_moments[k] = load.moment;
                     apply(w, &rj, &fj, f);
                     apply(bx, &[0.0; 3], &[-fj[0], -fj[1], -fj[2]], f);
+                    // The slope-conjugate moment: on the wheelset's roll (+g_z) and yaw (−g_x),
+                    // on the box's roll (−g_z) and yaw (+g_x).
+                    let add = |d: Option<usize>, val: f64, f: &mut [f64]| {
+                        if let Some(q) = d {
+                            f[q] += val;
+                        }
+                    };
+                    add(w.dofs[3], gz, f);
+                    add(w.dofs[5], -gx, f);
+                    add(bx.dofs[3], -gz, f);
+                    add(bx.dofs[5], gx, f);
+                    if let Some(fl) = &self.layout.flex {
+                        for (k, p) in fl.modes.journal.iter().enumerate() {
+                            let p = p[s];
+                            f[m0 + k] += fj[2] * p.w + gz * p.slope;
+                            f[m0 + nm + k] += fj[0] * p.w + gx * p.slope;
+                        }
+                    }
                 }
                 // Wheel–rail contact of both wheels.
                 let xw = self.wheel_window_x(i, j, t);
@@ -527,18 +598,30 @@ impl Dynamics for CoupledModel {
                     let h = self.track_l.h_head;
                     let rc = [0.0, side * geo.b, -geo.wheel_radius];
                     let uc = point_motion(&qw, &rc);
+                    // Bending at the wheel: vertical displacement and the section's rotation,
+                    // which moves the contact point R below the axis laterally by R σ.
+                    let (mut ez, mut ey, mut eyd) = (0.0, 0.0, 0.0);
+                    if let Some(fl) = &self.layout.flex {
+                        for (k, c) in fl.modes.contact.iter().enumerate() {
+                            ez += qv[k] * c[s].w;
+                            ey += qv[k] * c[s].slope;
+                            eyd += vv[k] * c[s].slope;
+                        }
+                    }
+                    let r_w = geo.wheel_radius;
                     let wheel_index = 2 * i + j;
                     let delta = w_rail + self.rail.height(s, xr)
                         - uc[2]
+                        - ez
                         - self.wheels[wheel_index].radius_deviation(s, beta);
                     let n = hertz_force(delta, self.p.hertz_g);
                     let state = WheelContactState {
                         side: s,
-                        lateral_shift: qw[1]
+                        lateral_shift: qw[1] + r_w * ey
                             - (y_rail - h * th_rail)
                             - y_curve
                             - self.rail.lateral(s, xr),
-                        lateral_velocity: vw[1] - (yd_rail - h * thd_rail),
+                        lateral_velocity: vw[1] + r_w * eyd - (yd_rail - h * thd_rail),
                         yaw: qw[5] - kappa * x_car,
                         yaw_rate: vw[5] + self.p.speed * kappa,
                         speed: self.p.speed,
@@ -564,6 +647,12 @@ impl Dynamics for CoupledModel {
                     self.normal_force[i][j][s] = n;
                     self.lateral_force[i][j][s] = fy;
                     apply(w, &rc, &[fx, fy, n], f);
+                    if let Some(fl) = &self.layout.flex {
+                        for (k, c) in fl.modes.contact.iter().enumerate() {
+                            f[m0 + k] += n * c[s].w + fy * r_w * c[s].slope;
+                            f[m0 + nm + k] += fx * c[s].w;
+                        }
+                    }
                     // Reactions on the rail: vertical −N; lateral −F_y at the head, which also
                     // twists the rail by +h F_y about its shear centre.
                     for (fk, p) in f[ov..ov + self.phi_v.len()].iter_mut().zip(&self.phi_v) {
@@ -690,6 +779,22 @@ impl Dynamics for CoupledModel {
                     if *d == Some(i) {
                         let c = ["x", "y", "z", "roll", "pitch", "yaw"][k];
                         return format!("{} {c}", b.name);
+                    }
+                }
+            }
+            if let Some(fl) = &self.layout.flex {
+                for (b, starts) in fl.start.iter().enumerate() {
+                    for (a, &s0) in starts.iter().enumerate() {
+                        if (s0..s0 + 2 * fl.modes()).contains(&i) {
+                            let k = i - s0;
+                            let plane = if k < fl.modes() { "vertical" } else { "longitudinal" };
+                            return format!(
+                                "wheelset {} {plane} bending mode {} ({:.0} Hz)",
+                                2 * b + a + 1,
+                                k % fl.modes() + 1,
+                                fl.modes.omega[k % fl.modes()] / (2.0 * std::f64::consts::PI)
+                            );
+                        }
                     }
                 }
             }

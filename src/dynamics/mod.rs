@@ -1,6 +1,6 @@
-//! Dynamics core: flexible track (modal rails on discrete supports), wheel–rail contact and the
-//! explicit time integrator. The full vehicle with the bearings in the loop plugs into the same
-//! state layout (next stage).
+//! Dynamics core: flexible track (modal rails on discrete supports), wheel–rail contact, the
+//! vehicle's bodies with flexible wheelsets and tilting axle boxes, the bearings in the loop, and
+//! the time integrator.
 
 pub mod axlebox;
 pub mod bodies;
@@ -9,6 +9,7 @@ pub mod contact;
 pub mod coupled;
 pub mod creep;
 pub mod excitation_input;
+pub mod flexible_wheelset;
 pub mod health;
 pub mod integrator;
 pub mod modal_beam;

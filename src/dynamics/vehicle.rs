@@ -9,6 +9,7 @@
 //! within its bogie; sides are 0 = left (y > 0), 1 = right.
 
 use super::bodies::{Body, BodyRef, Element, Multibody, RotElement};
+use super::flexible_wheelset::{AxleBeam, AxleModes};
 use crate::bearing::geometry::G as GRAVITY;
 use crate::config::VehicleSpec;
 
@@ -44,8 +45,25 @@ pub struct VehicleGeometry {
     pub secondary_height: f64,
 }
 
+/// The elastic modes of the four wheelsets (all alike) and where their coordinates sit.
+#[derive(Debug, Clone)]
+pub struct FlexLayout {
+    pub modes: AxleModes,
+    /// [bogie][axle]: state index of the first vertical-plane (y–z) mode; the longitudinal-plane
+    /// (y–x) modes follow the vertical ones.
+    pub start: [[usize; 2]; 2],
+}
+
+impl FlexLayout {
+    pub fn modes(&self) -> usize {
+        self.modes.omega.len()
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct VehicleLayout {
+    /// Flexible wheelsets, when the vehicle file has them.
+    pub flex: Option<FlexLayout>,
     pub mb: Multibody,
     pub idx: BodyIndex,
     pub geo: VehicleGeometry,
@@ -118,7 +136,14 @@ impl VehicleLayout {
                 });
             }
         }
-        // Axle boxes: three translations.
+        // Axle boxes: three translations and the two tilts on the bearing (roll about x, yaw
+        // about z). Pitch about the axle is not a coordinate: the primary spring and guidance act
+        // at the bearing centre here, so nothing couples it to the bearing (the swing arm's
+        // kinematics is not modelled; its mass share belongs in the box's mass).
+        let tilt = v
+            .axle_box
+            .tilt_inertia_kg_m2
+            .unwrap_or(v.axle_box.pitch_inertia_kg_m2);
         let mut boxes = [[[0; 2]; 2]; 2];
         for (i, bi) in boxes.iter_mut().enumerate() {
             for (j, bij) in bi.iter_mut().enumerate() {
@@ -130,13 +155,30 @@ impl VehicleLayout {
                             2 * i + j + 1,
                             if s == 0 { "left" } else { "right" }
                         ),
-                        dofs: take([true, true, true, false, false, false]),
+                        dofs: take([true, true, true, true, false, true]),
                         mass: v.axle_box.mass_kg,
-                        inertia: [1.0; 3],
+                        inertia: [tilt, v.axle_box.pitch_inertia_kg_m2, tilt],
                     });
                 }
             }
         }
+        let flex = v.wheelset.flexible.as_ref().map(|f| {
+            let modes = AxleBeam::from_spec(f, geo.b).modes(
+                geo.b,
+                geo.dj,
+                f.max_mode_frequency_hz,
+                f.modal_damping_ratio,
+            );
+            let n = modes.omega.len();
+            let mut start = [[0; 2]; 2];
+            for row in start.iter_mut() {
+                for s in row.iter_mut() {
+                    *s = next;
+                    next += 2 * n;
+                }
+            }
+            FlexLayout { modes, start }
+        });
         let dofs = next - offset;
         let mut mb = Multibody {
             bodies,
@@ -203,6 +245,7 @@ impl VehicleLayout {
             }
         }
         VehicleLayout {
+            flex,
             mb,
             idx: BodyIndex {
                 car,
@@ -213,6 +256,44 @@ impl VehicleLayout {
             geo,
             dofs,
             offset,
+        }
+    }
+
+    /// Mass diagonal of a state of `n` entries: the bodies' masses and inertias and the unit
+    /// modal masses of the wheelsets' elastic modes.
+    pub fn mass_diagonal(&self, n: usize) -> Vec<f64> {
+        let mut m = self.mb.mass_diagonal(n);
+        if let Some(fl) = &self.flex {
+            for s in fl.start.iter().flatten() {
+                m[*s..*s + 2 * fl.modes()].fill(1.0);
+            }
+        }
+        m
+    }
+
+    /// State indices of the wheelsets' elastic modes.
+    pub fn modal_dofs(&self) -> Vec<usize> {
+        self.flex.as_ref().map_or(Vec::new(), |fl| {
+            fl.start
+                .iter()
+                .flatten()
+                .flat_map(|&s| s..s + 2 * fl.modes())
+                .collect()
+        })
+    }
+
+    /// The elastic modes' own stiffness and damping, −ω² q − 2ζω q̇, added to `out`.
+    pub fn add_modal_forces(&self, x: &[f64], v: &[f64], out: &mut [f64]) {
+        if let Some(fl) = &self.flex {
+            let z = fl.modes.damping_ratio;
+            for &s in fl.start.iter().flatten() {
+                for plane in 0..2 {
+                    for (k, &w) in fl.modes.omega.iter().enumerate() {
+                        let q = s + plane * fl.modes() + k;
+                        out[q] -= w * w * x[q] + 2.0 * z * w * v[q];
+                    }
+                }
+            }
         }
     }
 
@@ -278,9 +359,19 @@ mod tests {
     #[test]
     fn dof_count_and_masses() {
         let (v, l) = layout();
-        // 5 + 2×5 + 4×4 + 8×3 = 55.
-        assert_eq!(l.dofs, 55);
-        let m = l.mb.mass_diagonal(l.dofs);
+        // 5 + 2×5 + 4×4 + 8×5 = 71 with rigid wheelsets.
+        assert!(l.flex.is_none());
+        assert_eq!(l.dofs, 71);
+        // Flexible wheelsets add 4 wheelsets × 2 planes × the elastic modes below 2 kHz.
+        let vf = config::load::<VehicleSpec>("vehicle", "crh-paper-flexible")
+            .unwrap()
+            .value;
+        let lf = VehicleLayout::new(&vf, 0);
+        let nm = lf.flex.as_ref().map_or(0, |f| f.modes());
+        assert!(nm >= 8, "{nm} bending modes below 2 kHz");
+        assert_eq!(lf.dofs, 71 + 8 * nm);
+        assert_eq!(lf.mass_diagonal(lf.dofs).iter().filter(|&&m| m == 1.0).count(), 8 * nm);
+        let m = l.mass_diagonal(l.dofs);
         assert!(m.iter().all(|&x| x > 0.0));
         let per_bearing = l.bearing_borne_mass() / 8.0 * GRAVITY;
         // Car body, bogies and boxes over 8 bearings: (33786 + 2·2056 + 8·60)/8 · g = 47.05 kN.
@@ -330,6 +421,9 @@ mod tests {
             for d in l.mb.bodies[*i].dofs.iter().flatten() {
                 k[(*d, *d)] = 1.0;
             }
+        }
+        for d in l.modal_dofs() {
+            k[(d, d)] = 1.0;
         }
         let mut f = vec![0.0; n];
         l.add_gravity(&mut f);

@@ -93,6 +93,7 @@ fn bearing(k: usize) -> BearingReport {
             name: "0".into(),
             share: 1.0,
         }],
+        contact_loss_damage_share_pct: Some(0.0),
         convergence: Convergence {
             half_window_spread_pct: 3.0,
             seed_spread_pct: 0.0,
@@ -151,6 +152,7 @@ pub fn sample_report() -> Report {
             weight_km: 2_400_000.0,
             simulated_s: 1.0,
             numerical_health: None,
+            validity_flags: vec![],
         }],
         bearings: (0..8).map(bearing).collect(),
         worst_bearing: "axlebox2_right".into(),

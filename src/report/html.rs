@@ -44,11 +44,11 @@ pub fn render(r: &Report) -> String {
     body.push_str(&super::signoff::html(r));
     body.push_str(&plots(r));
     // Table.
-    body.push_str("<h2>Life per bearing</h2><table><tr><th>bearing</th><th>L10 km</th><th>L10 years</th><th>L_nm km</th><th>rainflow L10 km</th><th>ISO 281 L10 km</th><th>P_eq kN</th><th>peak outer load kN</th><th>peak stress MPa</th><th>S0</th></tr>");
+    body.push_str("<h2>Life per bearing</h2><table><tr><th>bearing</th><th>L10 km</th><th>L10 years</th><th>L_nm km</th><th>rainflow L10 km</th><th>ISO 281 L10 km</th><th>P_eq kN</th><th>peak outer load kN</th><th>peak stress MPa</th><th>S0</th><th>damage with a wheel off the rail %</th></tr>");
     for b in &r.bearings {
         let _ = write!(
             body,
-            "<tr><td>{}</td><td>{:.4e}</td><td>{:.2}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.2}</td><td>{:.2}</td><td>{:.0}</td><td>{:.2}</td></tr>",
+            "<tr><td>{}</td><td>{:.4e}</td><td>{:.2}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.2}</td><td>{:.2}</td><td>{:.0}</td><td>{:.2}</td><td>{}</td></tr>",
             esc(&b.id),
             b.l10_km,
             b.l10_years,
@@ -58,7 +58,9 @@ pub fn render(r: &Report) -> String {
             b.p_eq_n / 1e3,
             b.peak_outer_contact_load_n / 1e3,
             b.peak_contact_stress_mpa,
-            b.static_safety_s0
+            b.static_safety_s0,
+            b.contact_loss_damage_share_pct
+                .map_or("–".into(), |x| format!("{x:.1}"))
         );
     }
     body.push_str("</table>");

@@ -47,13 +47,13 @@ pub fn render(r: &Report) -> String {
     let _ = writeln!(s, "## Life per axle-box bearing\n");
     let _ = writeln!(
         s,
-        "| bearing | L10 km | L10 years | L_nm km | row 1 L10 km | row 2 L10 km | rainflow L10 km | ISO 281 L10 km | P_eq kN | peak outer load kN | peak stress MPa | S0 | half-window spread % |"
+        "| bearing | L10 km | L10 years | L_nm km | row 1 L10 km | row 2 L10 km | rainflow L10 km | ISO 281 L10 km | P_eq kN | peak outer load kN | peak stress MPa | S0 | half-window spread % | damage with a wheel off the rail % |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for b in &r.bearings {
         let _ = writeln!(
             s,
-            "| {} | {} | {:.1} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.0} | {:.2} | {:.2} |",
+            "| {} | {} | {:.1} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.0} | {:.2} | {:.2} | {} |",
             b.id,
             km(b.l10_km),
             b.l10_years,
@@ -66,7 +66,9 @@ pub fn render(r: &Report) -> String {
             b.peak_outer_contact_load_n / 1e3,
             b.peak_contact_stress_mpa,
             b.static_safety_s0,
-            b.convergence.half_window_spread_pct
+            b.convergence.half_window_spread_pct,
+            b.contact_loss_damage_share_pct
+                .map_or("–".into(), |x| format!("{x:.1}"))
         );
     }
     if let Some(w) = worst {
@@ -98,13 +100,13 @@ pub fn render(r: &Report) -> String {
     let _ = writeln!(s, "\n## Conditions\n");
     let _ = writeln!(
         s,
-        "| id | segment | load | polygon km | amplitude mm | speed km/h | weight km | max damage per km | min wheel load kN | contact loss % |"
+        "| id | segment | load | polygon km | amplitude mm | speed km/h | weight km | max damage per km | min wheel load kN | contact loss % | validity flags |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|");
     for c in &r.conditions {
         let _ = writeln!(
             s,
-            "| `{}` | {}{} | {} | {:.0} | {:.4} | {:.0} | {:.1} | {:.3e} | {} | {} |",
+            "| `{}` | {}{} | {} | {:.0} | {:.4} | {:.0} | {:.1} | {:.3e} | {} | {} | {} |",
             c.id,
             c.segment,
             if c.dipped_joint_spacing_m.is_some() {
@@ -125,6 +127,11 @@ pub fn render(r: &Report) -> String {
             c.wheel_rail
                 .as_ref()
                 .map_or("–".into(), |w| format!("{:.2}", w.max_contact_loss_pct)),
+            if c.validity_flags.is_empty() {
+                "–".to_string()
+            } else {
+                c.validity_flags.join(", ")
+            },
         );
     }
     let _ = writeln!(

@@ -247,6 +247,9 @@ pub struct InputFile {
 pub struct Validity {
     pub notes: Vec<ValidityNote>,
     pub convergence: ConvergenceSummary,
+    /// Running with a wheel off the rail (absent in reports before model revision 5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_loss: Option<ContactLossSummary>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -337,6 +340,33 @@ pub struct ConditionInfo {
     /// in reports before model revision 3).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub numerical_health: Option<crate::dynamics::health::NumericalHealth>,
+    /// Where this condition's results leave the model's validated range:
+    /// `wheel_contact_loss` (a wheel leaves the rail: the bearing loads include landing impacts),
+    /// `numerically_unhealthy` (the high-frequency check failed). Empty: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub validity_flags: Vec<String>,
+}
+
+/// Flag of a condition in which a wheel leaves the rail.
+pub const FLAG_WHEEL_CONTACT_LOSS: &str = "wheel_contact_loss";
+/// Flag of a condition whose numerical health check failed.
+pub const FLAG_NUMERICALLY_UNHEALTHY: &str = "numerically_unhealthy";
+
+/// The route's running with a wheel off the rail.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ContactLossSummary {
+    /// Conditions flagged `wheel_contact_loss`, of `conditions`.
+    pub flagged_conditions: usize,
+    pub conditions: usize,
+    /// Share of the design distance that the flagged conditions stand for, %.
+    pub design_distance_share_pct: f64,
+    /// Share of all running with some wheel off the rail, %: each condition's largest
+    /// per-wheel contact-loss share weighted with its distance.
+    pub running_share_pct: f64,
+    /// Largest [`BearingReport::contact_loss_damage_share_pct`] of the bearings, % (and which).
+    pub max_bearing_damage_share_pct: f64,
+    pub max_bearing_damage_share_bearing: String,
 }
 
 /// The route's numerical health: the worst condition's high-frequency share and every
@@ -411,6 +441,11 @@ pub struct BearingReport {
     pub rows: Vec<RowReport>,
     pub damage_by_segment: Vec<DamageShare>,
     pub damage_by_polygon_state: Vec<DamageShare>,
+    /// Share of this bearing's damage (raceway method) from conditions in which a wheel leaves
+    /// the rail, %: the part of the life that rests on the impact loads of landing wheels
+    /// (absent in reports before model revision 5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_loss_damage_share_pct: Option<f64>,
     pub convergence: Convergence,
 }
 

@@ -492,6 +492,18 @@ pub fn aggregate(
                     share: d / total,
                 })
                 .collect(),
+            contact_loss_damage_share_pct: Some({
+                let lost: f64 = dmg
+                    .iter()
+                    .zip(&fractions)
+                    .zip(results.iter())
+                    .filter(|(_, res)| {
+                        wheel_rail_info(&res.wheels).is_some_and(|w| w.max_contact_loss_pct > 0.0)
+                    })
+                    .map(|((d, f), _)| f * d[bi].d)
+                    .sum();
+                100.0 * lost / total
+            }),
             convergence: Convergence {
                 half_window_spread_pct: 100.0 * half / total,
                 seed_spread_pct: 100.0 * seed_spread / total,
@@ -549,6 +561,7 @@ pub fn aggregate(
                 max_damage_per_km: worst,
                 wheel_rail: wheel_rail_info(&results[i].wheels),
                 numerical_health: Some(results[i].numerical_health.clone()),
+                validity_flags: condition_flags(&results[i]),
             }
         })
         .collect();
@@ -606,6 +619,18 @@ pub fn aggregate(
 }
 
 /// The extremes of a condition's eight wheels (None when the result has no wheel data).
+/// The validity flags of one condition's result (see [`ConditionInfo::validity_flags`]).
+fn condition_flags(res: &crate::route::condition::ConditionResult) -> Vec<String> {
+    let mut f = Vec::new();
+    if wheel_rail_info(&res.wheels).is_some_and(|w| w.max_contact_loss_pct > 0.0) {
+        f.push(crate::report::model::FLAG_WHEEL_CONTACT_LOSS.to_string());
+    }
+    if !res.numerical_health.healthy {
+        f.push(crate::report::model::FLAG_NUMERICALLY_UNHEALTHY.to_string());
+    }
+    f
+}
+
 fn wheel_rail_info(wheels: &[crate::route::condition::WheelResult]) -> Option<WheelRailInfo> {
     if wheels.is_empty() || wheels.iter().any(|w| w.samples == 0) {
         return None;

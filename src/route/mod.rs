@@ -31,8 +31,11 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// implicitly (stable at the automatic step; revision 2 alternated at the step rate), the step
 /// limit includes explicit damping, condition results carry their numerical health, Newton's
 /// static solve stops when it stalls; 4 = stiffness-proportional contact damping of the bearing's
-/// rollers (bearing file `contact_damping_s`, default 1e-5 s).
-pub const MODEL_REVISION: u32 = 4;
+/// rollers (bearing file `contact_damping_s`, default 1e-5 s); 5 = flexible wheelsets (free–free
+/// Timoshenko bending modes, vehicle file `wheelset.flexible`), axle boxes that tilt on the
+/// bearing (roll and yaw, `axle_box.tilt_inertia_kg_m2`) and the bearing's moment stiffness from
+/// the roller loads (bearing file `row_spacing_mm`).
+pub const MODEL_REVISION: u32 = 5;
 
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {

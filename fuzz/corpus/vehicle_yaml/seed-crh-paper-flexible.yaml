@@ -1,0 +1,98 @@
+# CRH-type high-speed EMU trailer car, Table 1 of Liao et al. (the paper this tool starts from).
+# Values the paper does not give are marked DEFAULT with their source or reasoning.
+# Suspension values are per unit: primary per axle box, secondary per air spring (bogie side).
+name: crh-paper-flexible
+description: >-
+  High-speed EMU car from Liao et al., Table 1, with flexible wheelsets (Timoshenko axle with
+  rigid wheels and brake discs); geometry, axle and missing suspension elements are documented
+  CRH-type defaults.
+car_body:
+  mass_kg: 33786                                          # Table 1
+  inertia_kg_m2: {roll: 109500, pitch: 1655300, yaw: 1562300}   # Table 1, about x/y/z
+bogie_frame:
+  mass_kg: 2056                                           # Table 1
+  inertia_kg_m2: {roll: 1390, pitch: 2590, yaw: 3800}     # Table 1
+wheelset:
+  mass_kg: 1627                                           # Table 1
+  inertia_kg_m2: {roll: 825, pitch: 132, yaw: 830}        # Table 1 (pitch = spin axis)
+  wheel_diameter_m: 0.92                                  # Table 1: rolling-circle diameter
+  # The wheelset as an elastic (Timoshenko) axle carrying rigid wheels and brake discs; its
+  # free-free bending modes up to max_mode_frequency_hz join the rigid coordinates above.
+  # DEFAULT, UNVERIFIED geometry of a hollow CRH-type trailer axle (the paper gives none): bore
+  # 60 mm, body 190 mm, wheel seats 205 mm, dust-guard seats 170 mm, journals 130 mm (the
+  # bearing's bore) to the axle end at 1.09 m. Wheels 360 kg each (Ø920 mm monobloc) at the
+  # rolling circles, three axle-mounted brake discs of 166 kg (Ø640 mm with hub). Axle 409 kg +
+  # wheels 720 kg + discs 498 kg = 1627 kg, Table 1's wheelset mass. The beam's roll inertia is
+  # 730 kg·m² against Table 1's 825 (the rigid roll coordinate keeps Table 1's value).
+  flexible:
+    youngs_modulus_gpa: 206
+    poisson_ratio: 0.3
+    density_kg_m3: 7850
+    # DEFAULT, UNVERIFIED: 1 % modal damping of the bending modes (steel with shrink fits; an
+    # assumption of the usual order, not a measured value for this wheelset).
+    modal_damping_ratio: 0.01
+    max_mode_frequency_hz: 2000
+    axle_sections:
+      - {to_m: 0.62, outer_diameter_mm: 190, inner_diameter_mm: 60}   # axle body
+      - {to_m: 0.86, outer_diameter_mm: 205, inner_diameter_mm: 60}   # wheel seat
+      - {to_m: 0.92, outer_diameter_mm: 170, inner_diameter_mm: 60}   # dust-guard seat
+      - {to_m: 1.09, outer_diameter_mm: 130, inner_diameter_mm: 60}   # journal
+    # Rim-heavy monobloc wheel: diametral inertia between m R²/4 (19) and m R²/2 (38 kg·m²).
+    wheel: {mass_kg: 360, diametral_inertia_kg_m2: 28}
+    discs:
+      - {y_m: -0.38, mass_kg: 166, diametral_inertia_kg_m2: 6.0}
+      - {y_m: 0.0, mass_kg: 166, diametral_inertia_kg_m2: 6.0}
+      - {y_m: 0.38, mass_kg: 166, diametral_inertia_kg_m2: 6.0}
+axle_box:
+  # DEFAULT: cast axle-box housing with outer ring, covers and seals of a 130 x 240 bearing;
+  # 60 kg is typical of CRH2/CRH380 axle boxes (not given in the paper).
+  mass_kg: 60
+  # DEFAULT: solid-cylinder estimate m (R_o² + R_i²)/2 with R_o = 0.17 m, R_i = 0.12 m.
+  pitch_inertia_kg_m2: 1.3
+  # DEFAULT: about the longitudinal and vertical axes (the box's tilt on the bearing), hollow
+  # cylinder m (3(R_o² + R_i²) + L²)/12 with L = 0.26 m (housing length along the axle): 0.98.
+  tilt_inertia_kg_m2: 0.98
+  # DEFAULT, UNVERIFIED: rotary-arm positioning node of a CRH-type axle box, in parallel with the
+  # primary coil spring. Table 1's 0.92 MN/m longitudinal is the coil spring alone; with it only,
+  # the wheelset yaw stiffness is so low that the model hunts below 250 km/h. 12 MN/m
+  # longitudinal and 6 MN/m lateral are typical node values for high-speed bogies.
+  guidance_stiffness_n_per_m: {longitudinal: 1.2e7, lateral: 6.0e6, vertical: 0}
+primary_suspension:
+  stiffness_n_per_m: {longitudinal: 919800, lateral: 919800, vertical: 886500}   # Table 1
+  damping_n_s_per_m:
+    vertical: 10000          # Table 1
+    # DEFAULT: the paper gives no horizontal primary damping; rubber joints give a little.
+    longitudinal: 0
+    lateral: 0
+secondary_suspension:
+  stiffness_n_per_m: {longitudinal: 12800, lateral: 128000, vertical: 225000}    # Table 1
+  damping_n_s_per_m:
+    lateral: 15000           # Table 1
+    vertical: 10000          # Table 1
+    longitudinal: 0          # DEFAULT: none given
+  # DEFAULT: one yaw damper per bogie side; 250 kN·s/m is a typical high-speed value
+  # (not in the paper).
+  yaw_damper_n_s_per_m: 250000
+  # DEFAULT: CRH-type anti-roll bar, 2.5 MN·m/rad per bogie (not in the paper).
+  anti_roll_bar_n_m_per_rad: 2500000
+geometry:
+  # DEFAULT geometry of a 25 m CRH-type car: bogie centres 17.5 m apart, 2.5 m wheelbase,
+  # primary springs 2.0 m and air springs 2.46 m apart laterally, bearing centres 2.0 m apart.
+  bogie_centre_distance_m: 17.5
+  bogie_wheelbase_m: 2.5
+  primary_lateral_span_m: 2.0
+  secondary_lateral_span_m: 2.46
+  journal_spacing_m: 2.0
+  car_body_cg_height_m: 1.6
+  bogie_cg_height_m: 0.6
+  secondary_height_m: 1.0
+wheel_rail:
+  # DEFAULT contact geometry: LMA wheel on CHN60 rail.
+  contact_spacing_m: 1.493        # nominal contact points of standard gauge
+  equivalent_conicity: 0.15       # new LMA/CHN60 at 1435 mm gauge, typical
+  tread_contact_angle_deg: 2.86   # tan⁻¹(1/20) tread slope
+  flange_clearance_mm: 8          # lateral play to flange contact
+  flange_stiffness_n_per_m: 1.5e7 # stiff spring for flange contact (Zhai)
+  friction_coefficient: 0.3
+  # null: G from Zhai's worn-tread formula at the wheel radius (formulas.md §8).
+  hertz_constant_m_per_n_2_3: null
