@@ -9,6 +9,7 @@ mod exceedance;
 mod irregularity;
 pub(crate) mod life;
 mod merge;
+pub mod output_format;
 mod plan;
 pub(crate) mod progress;
 mod psd;
