@@ -329,3 +329,28 @@ fn the_checker_catches_a_rounded_label() {
     let not_log = mk(&[("1", 70.0), ("50", 170.0), ("100", 270.0)]).replace("linear", "log");
     assert!(check_page("not log", &not_log).is_err());
 }
+
+#[test]
+fn report_and_plan_print_without_stranded_headings_and_stay_self_contained() {
+    // Print / PDF layout (issue 20): headings kept with what follows them, tables and figures
+    // kept whole, in the page's own style (no external stylesheet).
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("reports/reference-hsr-plan/plan.json");
+    let plan: axlelife::plan::Plan =
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+    for (name, page) in [
+        ("report.html", html::render(&reference())),
+        ("plan.html", axlelife::plan::render::html(&plan)),
+    ] {
+        let style = &page[page.find("<style>").unwrap()..page.find("</style>").unwrap()];
+        let print = &style[style.find("@media print{").expect(name)..];
+        for rule in [
+            "h1,h2,h3,h4{break-after:avoid",
+            "table,figure,svg,tr,img{break-inside:avoid",
+        ] {
+            assert!(print.contains(rule), "{name}: {rule}");
+        }
+        assert!(style.contains("@page{size:A4"), "{name}");
+        assert!(!page.contains("<link") && !page.contains("<script"), "{name}");
+    }
+}

@@ -258,8 +258,9 @@ pub fn html(p: &Plan) -> String {
     body.push_str("</table>");
     let _ = write!(body, "<p>Quadrature: {}</p>", esc(&p.quadrature));
     format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axlelife plan: {}</title><style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;}}table{{border-collapse:collapse;font-size:12px}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:right}}figure{{margin:0}}</style></head><body>{}</body></html>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axlelife plan: {}</title><style>{}</style></head><body>{}</body></html>\n",
         esc(&p.route),
+        crate::report::html::STYLE,
         body
     )
 }

@@ -8,6 +8,20 @@ use super::plot::{self, Axis, Line, Mark, Ref, Scale, Stroke};
 use super::Report;
 use std::fmt::Write as _;
 
+/// The page style of report.html and plan.html (inline: the files stay self-contained). On
+/// screen a centred column; in print (a browser's "Save as PDF") A4 with 15 mm margins, no
+/// heading left at the foot of a page apart from what follows it, and no table, figure or
+/// table row split across pages where it fits on one.
+pub const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;}\
+table{border-collapse:collapse;font-size:12px}\
+td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}figure{margin:0}\
+@page{size:A4;margin:15mm}\
+@media print{body{max-width:none;margin:0;font-size:10pt}\
+h1,h2,h3,h4{break-after:avoid;page-break-after:avoid;break-inside:avoid}\
+table,figure,svg,tr,img{break-inside:avoid;page-break-inside:avoid}\
+thead{display:table-header-group}figure svg{max-width:100%;height:auto}\
+p{orphans:3;widows:3}}";
+
 pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -73,7 +87,7 @@ pub fn render(r: &Report) -> String {
         r.timing.conditions_from_cache
     );
     format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axlelife: {}</title><style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;}}table{{border-collapse:collapse;font-size:12px}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:right}}figure{{margin:0}}</style></head><body>{}</body></html>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axlelife: {}</title><style>{STYLE}</style></head><body>{}</body></html>\n",
         esc(&r.route.name),
         body
     )
