@@ -98,3 +98,73 @@ fn dry_run_prints_readable_numbers() {
         }
     }
 }
+
+#[test]
+fn every_command_that_prints_a_result_takes_format_and_json_and_says_what_out_is() {
+    use clap::CommandFactory;
+    let cli = axlelife::cli::Cli::command();
+    for sub in cli.get_subcommands() {
+        let name = sub.get_name();
+        if matches!(name, "completions" | "man" | "help") {
+            continue;
+        }
+        let arg = |id: &str| sub.get_arguments().find(|a| a.get_id() == id);
+        let format = arg("format").unwrap_or_else(|| panic!("{name}: no --format"));
+        let values: Vec<String> = format
+            .get_possible_values()
+            .iter()
+            .map(|v| v.get_name().to_string())
+            .collect();
+        assert_eq!(values, ["text", "json", "markdown"], "{name}");
+        assert!(arg("json").is_some(), "{name}: no --json alias");
+        if let Some(out) = arg("out") {
+            let help = out.get_help().map(|h| h.to_string()).unwrap_or_default();
+            let says = help.contains("file") || help.contains("director");
+            assert!(says, "{name}: --out help does not say file or directory: {help}");
+        }
+    }
+}
+
+#[test]
+fn json_and_format_json_print_the_same_and_markdown_is_tables() {
+    for args in [
+        &["bearing", "--radial-kn", "46.5"][..],
+        &["life", "--radial-kn", "60", "--axial-kn", "5"][..],
+        &["components"][..],
+        &["spectra"][..],
+    ] {
+        let a = axlelife(&[args, &["--json"]].concat());
+        let b = axlelife(&[args, &["--format", "json"]].concat());
+        assert_eq!(a.code, 0, "{args:?}: {}", a.stderr);
+        assert_eq!(a.stdout, b.stdout, "{args:?}");
+        serde_json::from_str::<serde_json::Value>(&a.stdout).unwrap();
+        let m = axlelife(&[args, &["--format", "markdown"]].concat());
+        assert_eq!(m.code, 0);
+        assert!(m.stdout.starts_with("## ") && m.stdout.contains("|---|"), "{}", m.stdout);
+        let both = axlelife(&[args, &["--json", "--format", "text"]].concat());
+        assert_eq!(both.code, 2, "{args:?}: --json and --format conflict");
+    }
+}
+
+#[test]
+fn run_dry_run_in_every_format() {
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
+    let j = axlelife(&["run", "reference-hsr", "--dry-run", "--format", "json"]).json();
+    assert_eq!(j["conditions"], 108);
+    let c = &j["list"][0];
+    assert_eq!(c["seed_text"].as_str().unwrap(), c["seed"].to_string());
+    let m = axlelife(&["run", "reference-hsr", "--dry-run", "--format", "markdown"]);
+    assert_eq!(m.code, 0);
+    assert!(m.stdout.contains("| conditions | 108 |"), "{}", m.stdout);
+    let p = axlelife(&[
+        "plan",
+        "reference-hsr",
+        "--rules",
+        "reprofiling-planning",
+        "--dry-run",
+        "--json",
+    ])
+    .json();
+    assert_eq!(p["distinct_conditions"], 108);
+    assert_eq!(p["intervals"].as_array().unwrap().len(), 11);
+}

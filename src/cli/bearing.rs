@@ -31,9 +31,8 @@ pub struct BearingArgs {
     /// Leave out the rollers' own weight.
     #[arg(long)]
     pub no_gravity: bool,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
 }
 
 #[derive(Serialize)]
@@ -246,11 +245,7 @@ pub fn run(a: BearingArgs) -> crate::Result<u8> {
         roller_pass_frequency_outer_hz: f_c.map(|f| f * z as f64),
         centrifugal_force_n: g.centrifugal_force(op.cage_angular_speed),
     };
-    if a.json {
-        super::print_json(&out)?;
-    } else {
-        print_table(&out);
-    }
+    super::output_format::emit(a.output.get(), "bearing", &out, || print_table(&out))?;
     Ok(super::EXIT_OK)
 }
 

@@ -17,9 +17,8 @@ pub struct CheckArgs {
     /// Also write JUnit XML (one test case per rule × scope) to this file.
     #[arg(long)]
     pub junit: Option<PathBuf>,
-    /// Output format on stdout (markdown suits a CI job summary).
-    #[arg(long, value_enum, default_value = "text")]
-    pub format: Format,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
 }
 
 pub fn run(a: CheckArgs) -> crate::Result<u8> {
@@ -33,7 +32,7 @@ pub fn run(a: CheckArgs) -> crate::Result<u8> {
             a.report.display()
         );
     }
-    check_and_print(&set, &report, a.format, a.junit.as_deref())
+    check_and_print(&set, &report, a.output.get().into(), a.junit.as_deref())
 }
 
 /// Evaluate, write the JUnit file if asked, print the table; returns the exit code. `run

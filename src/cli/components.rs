@@ -6,9 +6,8 @@ pub struct ComponentsArgs {
     /// Only this kind (bearing, vehicle, track).
     #[arg(long)]
     pub kind: Option<String>,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
 }
 
 #[derive(serde::Serialize)]
@@ -60,13 +59,11 @@ pub fn run(a: ComponentsArgs) -> crate::Result<u8> {
             description: description(b.text),
         })
         .collect();
-    if a.json {
-        super::print_json(&rows)?;
-    } else {
+    super::output_format::emit(a.output.get(), "Built-in components", &rows, || {
         println!("{:<8} {:<22} DESCRIPTION", "KIND", "NAME");
-        for r in rows {
+        for r in &rows {
             println!("{:<8} {:<22} {}", r.kind, r.name, r.description);
         }
-    }
+    })?;
     Ok(super::EXIT_OK)
 }

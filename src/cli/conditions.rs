@@ -12,7 +12,7 @@ pub struct ConditionsArgs {
     /// Route profiles (built-in route names or paths).
     #[arg(required = true)]
     pub routes: Vec<String>,
-    /// Conditions file to write (JSON, `"kind": "axlelife-conditions"`).
+    /// Output file: the conditions file to write (JSON, `"kind": "axlelife-conditions"`).
     #[arg(long)]
     pub out: PathBuf,
     /// Also enumerate the conditions of these reprofiling intervals, km: START..END:STEP (e.g.
@@ -22,6 +22,33 @@ pub struct ConditionsArgs {
     /// Acceptance rules (path or built-in name) that `merge` checks every report against.
     #[arg(long)]
     pub rules: Option<String>,
+    /// Result on stdout as `--format text|json|markdown` (`--json` = json).
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
+}
+
+/// What `conditions` prints.
+#[derive(serde::Serialize)]
+struct ConditionsOut {
+    routes: Vec<RouteOut>,
+    distinct_conditions: usize,
+    cost_s: f64,
+    /// Largest / mean shard cost at a few shard counts.
+    balance: Vec<BalanceOut>,
+    out: String,
+}
+
+#[derive(serde::Serialize)]
+struct RouteOut {
+    route: String,
+    conditions: usize,
+    cost_s: f64,
+}
+
+#[derive(serde::Serialize)]
+struct BalanceOut {
+    shards: usize,
+    balance: f64,
 }
 
 /// Shard counts whose balance is printed.
@@ -61,32 +88,53 @@ pub fn run(a: ConditionsArgs) -> crate::Result<u8> {
         .collect();
     let file = shard::build(&to_plan, intervals.as_deref(), a.rules.clone(), &cwd)?;
     crate::report_io::write_atomic(&a.out, file.to_json().as_bytes())?;
-    for r in &file.routes {
-        println!(
-            "{}: {} conditions, {:.0} CPU-s estimated",
-            r.name,
-            r.condition_ids.len(),
-            r.cost_s
-        );
-    }
     let costs: Vec<f64> = file.conditions.iter().map(|c| c.cost_s).collect();
     let ids: Vec<String> = file.conditions.iter().map(|c| c.id.clone()).collect();
-    println!(
-        "{} distinct conditions, {:.0} CPU-s estimated in all",
-        file.conditions.len(),
-        file.total_cost_s
-    );
-    let balance: Vec<String> = BALANCE_AT
-        .iter()
-        .map(|&n| {
-            let loads = shard::shard_loads(&costs, &shard::assign(&costs, &ids, n), n);
-            format!("{n} shards {:.3}", shard::balance(&loads))
-        })
-        .collect();
-    println!(
-        "balance (largest / mean shard cost): {}",
-        balance.join(", ")
-    );
-    println!("wrote {}", a.out.display());
+    let result = ConditionsOut {
+        routes: file
+            .routes
+            .iter()
+            .map(|r| RouteOut {
+                route: r.name.clone(),
+                conditions: r.condition_ids.len(),
+                cost_s: r.cost_s,
+            })
+            .collect(),
+        distinct_conditions: file.conditions.len(),
+        cost_s: file.total_cost_s,
+        balance: BALANCE_AT
+            .iter()
+            .map(|&n| {
+                let loads = shard::shard_loads(&costs, &shard::assign(&costs, &ids, n), n);
+                BalanceOut {
+                    shards: n,
+                    balance: shard::balance(&loads),
+                }
+            })
+            .collect(),
+        out: a.out.display().to_string(),
+    };
+    super::output_format::emit(a.output.get(), "Conditions", &result, || {
+        for r in &result.routes {
+            println!(
+                "{}: {} conditions, {:.0} CPU-s estimated",
+                r.route, r.conditions, r.cost_s
+            );
+        }
+        println!(
+            "{} distinct conditions, {:.0} CPU-s estimated in all",
+            result.distinct_conditions, result.cost_s
+        );
+        let balance: Vec<String> = result
+            .balance
+            .iter()
+            .map(|b| format!("{} shards {:.3}", b.shards, b.balance))
+            .collect();
+        println!(
+            "balance (largest / mean shard cost): {}",
+            balance.join(", ")
+        );
+        println!("wrote {}", result.out);
+    })?;
     Ok(super::EXIT_OK)
 }

@@ -28,9 +28,25 @@ pub struct ExceedanceArgs {
     /// Fraction of the counted cycles (by count, largest ranges) used for the tail fit.
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     pub tail_fraction: f64,
-    /// Output CSV file (written atomically).
+    /// Output file (CSV, written atomically).
     #[arg(long)]
     pub out: PathBuf,
+    /// Result on stdout as `--format text|json|markdown` (`--json` = json).
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
+}
+
+/// What `exceedance` prints.
+#[derive(serde::Serialize)]
+struct ExceedanceOut {
+    file: String,
+    column: String,
+    cycles: usize,
+    total_count: f64,
+    largest_range: f64,
+    out: String,
+    /// The tail fit (or why there is none), with --extrapolate-km.
+    notes: Vec<String>,
 }
 
 /// The first cell of a CSV text that is not a finite number or text (inf, NaN).
@@ -183,13 +199,21 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
         return Err(e.into());
     }
     crate::report_io::write_atomic(&a.out, csv.as_bytes())?;
-    println!(
-        "{} `{column}`: {} cycles (total count {total}), largest range {}; wrote {}",
-        a.file.display(),
-        cycles.len(),
-        ex.max_range().unwrap_or(0.0),
-        a.out.display()
-    );
-    print!("{note}");
+    let result = ExceedanceOut {
+        file: a.file.display().to_string(),
+        column: column.to_string(),
+        cycles: cycles.len(),
+        total_count: total,
+        largest_range: ex.max_range().unwrap_or(0.0),
+        out: a.out.display().to_string(),
+        notes: note.lines().map(str::to_string).collect(),
+    };
+    super::output_format::emit(a.output.get(), "Exceedance", &result, || {
+        println!(
+            "{} `{column}`: {} cycles (total count {total}), largest range {}; wrote {}",
+            result.file, result.cycles, result.largest_range, result.out
+        );
+        print!("{note}");
+    })?;
     Ok(super::EXIT_OK)
 }

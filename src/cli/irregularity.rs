@@ -38,9 +38,48 @@ pub struct IrregularityArgs {
     /// Longest wavelength synthesised, m (default: the spectrum's band).
     #[arg(long, allow_negative_numbers = true)]
     pub max_wavelength_m: Option<f64>,
-    /// Output CSV file.
+    /// Output file (CSV: distance_m and the four components, mm).
     #[arg(long)]
     pub out: PathBuf,
+    /// Result on stdout as `--format text|json|markdown` (`--json` = json).
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
+}
+
+/// What `irregularity --spectrum` prints.
+#[derive(serde::Serialize)]
+struct SynthOut {
+    spectrum: String,
+    points: usize,
+    dx_m: f64,
+    length_m: f64,
+    seed: u64,
+    scale: f64,
+    min_wavelength_m: f64,
+    max_wavelength_m: f64,
+    out: String,
+    components: Vec<ComponentOut>,
+}
+
+#[derive(serde::Serialize)]
+struct ComponentOut {
+    component: &'static str,
+    rms_mm: f64,
+    /// RMS of the spectrum over the synthesised band.
+    spectrum_rms_mm: f64,
+    provisional: bool,
+}
+
+/// What `irregularity --measured` prints.
+#[derive(serde::Serialize)]
+struct MeasuredOut {
+    file: String,
+    rows: usize,
+    components_present: Vec<&'static str>,
+    points: usize,
+    dx_m: f64,
+    band_passed_m: Option<[f64; 2]>,
+    out: String,
 }
 
 pub fn run(a: IrregularityArgs) -> crate::Result<u8> {
@@ -104,34 +143,55 @@ pub fn run(a: IrregularityArgs) -> crate::Result<u8> {
     let rows = points_for(length_m, a.dx_m);
     write_atomic(&a.out, profile.to_csv(rows).as_bytes())?;
     let band = synthesis_band(&spec, a.dx_m).expect("checked by synthesise");
-    println!(
-        "{}: {} points at {} m ({} m), seed {}, scale {}, wavelengths {}–{} m → {}",
-        spec.name,
-        rows,
-        a.dx_m,
-        (rows - 1) as f64 * a.dx_m,
+    let result = SynthOut {
+        spectrum: spec.name.clone(),
+        points: rows,
+        dx_m: a.dx_m,
+        length_m: (rows - 1) as f64 * a.dx_m,
         seed,
-        a.scale,
-        band.min_m,
-        band.max_m,
-        a.out.display()
-    );
-    for c in Component::ALL {
-        let x = &profile.component(c)[..rows];
-        let mean = x.iter().sum::<f64>() / rows as f64;
-        let rms = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / rows as f64).sqrt();
+        scale: a.scale,
+        min_wavelength_m: band.min_m,
+        max_wavelength_m: band.max_m,
+        out: a.out.display().to_string(),
+        components: Component::ALL
+            .into_iter()
+            .map(|c| {
+                let x = &profile.component(c)[..rows];
+                let mean = x.iter().sum::<f64>() / rows as f64;
+                let rms =
+                    (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / rows as f64).sqrt();
+                ComponentOut {
+                    component: c.name(),
+                    rms_mm: rms,
+                    spectrum_rms_mm: spec.variance(c, &band).sqrt(),
+                    provisional: spec.component(c).provisional,
+                }
+            })
+            .collect(),
+    };
+    super::output_format::emit(a.output.get(), "Track irregularity sample", &result, || {
         println!(
-            "  {:<12} rms {:.4} mm (spectrum over the band {:.4} mm){}",
-            c.name(),
-            rms,
-            spec.variance(c, &band).sqrt(),
-            if spec.component(c).provisional {
-                "  [provisional]"
-            } else {
-                ""
-            }
+            "{}: {} points at {} m ({} m), seed {}, scale {}, wavelengths {}–{} m → {}",
+            result.spectrum,
+            result.points,
+            result.dx_m,
+            result.length_m,
+            result.seed,
+            result.scale,
+            result.min_wavelength_m,
+            result.max_wavelength_m,
+            result.out
         );
-    }
+        for c in &result.components {
+            println!(
+                "  {:<12} rms {:.4} mm (spectrum over the band {:.4} mm){}",
+                c.component,
+                c.rms_mm,
+                c.spectrum_rms_mm,
+                if c.provisional { "  [provisional]" } else { "" }
+            );
+        }
+    })?;
     Ok(super::EXIT_OK)
 }
 
@@ -170,16 +230,29 @@ fn run_measured(a: &IrregularityArgs) -> crate::Result<u8> {
         .filter(|c| p.present[c.index()])
         .map(|c| c.name())
         .collect();
-    println!(
-        "{}: {} rows, {} → {} points at {} m{} (linear resampling; missing components are zero) → {}",
-        path.display(),
-        m.distance_m.len(),
-        present.join(", "),
-        p.len(),
-        a.dx_m,
-        band.map(|b| format!(", band-passed to {}–{} m", b.min_m, b.max_m))
-            .unwrap_or_default(),
-        a.out.display()
-    );
+    let result = MeasuredOut {
+        file: path.display().to_string(),
+        rows: m.distance_m.len(),
+        components_present: present,
+        points: p.len(),
+        dx_m: a.dx_m,
+        band_passed_m: band.map(|b| [b.min_m, b.max_m]),
+        out: a.out.display().to_string(),
+    };
+    super::output_format::emit(a.output.get(), "Measured irregularity", &result, || {
+        println!(
+            "{}: {} rows, {} → {} points at {} m{} (linear resampling; missing components are zero) → {}",
+            result.file,
+            result.rows,
+            result.components_present.join(", "),
+            result.points,
+            result.dx_m,
+            result
+                .band_passed_m
+                .map(|[lo, hi]| format!(", band-passed to {lo}–{hi} m"))
+                .unwrap_or_default(),
+            result.out
+        );
+    })?;
     Ok(super::EXIT_OK)
 }

@@ -52,9 +52,8 @@ pub struct LifeArgs {
     /// Override b_m of the C formula (1.1 for tapered roller bearings, unverified).
     #[arg(long, allow_negative_numbers = true)]
     pub b_m: Option<f64>,
-    /// Print JSON instead of text.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
 }
 
 #[derive(Serialize)]
@@ -389,8 +388,9 @@ pub fn run(a: LifeArgs) -> crate::Result<u8> {
         raceway_to_iso_ratio: rl.l10_mrev / l10,
         load_steps: steps.len(),
     };
-    if a.json {
-        super::print_json(&out)?;
+    let f = a.output.get();
+    if f != super::output_format::OutputFormat::Text {
+        super::output_format::emit(f, "Bearing life", &out, || {})?;
     } else {
         println!(
             "bearing {}: C = {:.1} kN ({:?}), C0 = {:.1} kN, γ = {:.4}, f_c = {:.2}",

@@ -34,9 +34,8 @@ pub struct MergeArgs {
     /// when an error-severity rule fails.
     #[arg(long)]
     pub rules: Option<String>,
-    /// Format of the rule tables on stdout.
-    #[arg(long, value_enum, default_value = "text")]
-    pub format: crate::rules::Format,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
     /// With rules (here or in the conditions file): also write JUnit XML, one test suite per
     /// route (`<rule set>.<route>`), one test case per rule × scope.
     #[arg(long)]
@@ -193,7 +192,7 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
         );
         if let Some(set) = &rules {
             let outcome = crate::rules::evaluate(set, &report)?;
-            print!("{}", crate::rules::render(&outcome, a.format));
+            print!("{}", crate::rules::render(&outcome, a.output.get().into()));
             code = code.max(outcome.exit_code());
             outcomes.push(outcome);
         }
@@ -223,6 +222,7 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
                 &stats,
                 &out.join(format!("{}-plan", r.name)),
                 start,
+                super::output_format::OutputFormat::Text,
             )?;
             code = code.max(super::plan::exit_code(&plan));
         }

@@ -111,8 +111,8 @@ pub fn human(x: f64) -> String {
 
 /// Markdown of a JSON value: `## title`, then the object's scalar fields as a field/value
 /// table, each array of objects as a table (one column per key), each nested object as a
-/// subsection; arrays of scalars are joined with commas. Deterministic: fields in the order
-/// the value has them.
+/// subsection; arrays of scalars are joined with commas. Deterministic: fields sorted by
+/// name (serde_json's map order).
 pub fn markdown(title: &str, v: &Value) -> String {
     let mut s = String::new();
     section(&mut s, 2, title, v);
@@ -136,7 +136,7 @@ fn section(s: &mut String, level: usize, title: &str, v: &Value) {
                 section(s, level + 1, k, x);
             }
         }
-        Value::Array(items) => table(s, items),
+        Value::Array(items) => table(s, level, items),
         other => {
             let _ = writeln!(s, "{}\n", cell(other));
         }
@@ -152,8 +152,10 @@ fn is_cell(v: &Value) -> bool {
     }
 }
 
-/// Rows of objects as one table; an object's nested objects become `key.sub` columns.
-fn table(s: &mut String, items: &[Value]) {
+/// Rows of objects as one table; an object's nested objects become `key.sub` columns. Rows
+/// that hold tables of their own (arrays of objects) become subsections, named by their `name`
+/// or `id` field.
+fn table(s: &mut String, level: usize, items: &[Value]) {
     if items.iter().any(|x| !x.is_object()) {
         for x in items {
             let _ = writeln!(s, "- {}", cell_or_json(x));
@@ -169,6 +171,16 @@ fn table(s: &mut String, items: &[Value]) {
             r
         })
         .collect();
+    if rows.iter().any(|r| r.iter().any(|(_, x)| !is_cell(x))) {
+        for (i, x) in items.iter().enumerate() {
+            let name = ["name", "id", "route", "bearing", "case"]
+                .iter()
+                .find_map(|k| x.get(*k).and_then(Value::as_str))
+                .map_or(format!("{}", i + 1), str::to_string);
+            section(s, level + 1, &name, x);
+        }
+        return;
+    }
     let mut cols: Vec<String> = Vec::new();
     for r in &rows {
         for (k, _) in r {
@@ -297,9 +309,9 @@ mod tests {
         assert_eq!(
             md,
             "## bearing\n\n| field | value |\n|---|---|\n| bearing | b\\|1 |\n\
-             | q_max_n | 1234.57 |\n| ok | yes |\n| lines_hz | 10.32, 20.64 |\n\n\
-             ### rows\n\n| row | load.radial_n | extra |\n|---|---|---|\n| 1 | 1 |  |\n\
-             | 2 |  |  |\n\n### stress\n\n| field | value |\n|---|---|\n| inner_mpa | 900 |\n\n"
+             | lines_hz | 10.32, 20.64 |\n| ok | yes |\n| q_max_n | 1234.57 |\n\n\
+             ### rows\n\n| load.radial_n | row | extra |\n|---|---|---|\n| 1 | 1 |  |\n\
+             |  | 2 |  |\n\n### stress\n\n| field | value |\n|---|---|\n| inner_mpa | 900 |\n\n"
         );
     }
 }

@@ -39,6 +39,25 @@ pub struct PlanArgs {
     /// Print the sweep (intervals, distinct conditions) and stop (no simulation).
     #[arg(long)]
     pub dry_run: bool,
+    /// Result on stdout as `--format text|json|markdown` (`--json` = json): text a table of the
+    /// intervals, json the plan (as plan.json), markdown the plan (as plan.md).
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
+}
+
+/// `plan --dry-run` with `--format json|markdown`: the sweep.
+#[derive(Debug, serde::Serialize)]
+struct DrySweep<'a> {
+    route: &'a str,
+    intervals: Vec<DryInterval>,
+    distinct_conditions: usize,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct DryInterval {
+    interval_km: f64,
+    conditions: usize,
+    polygon_states_km: Vec<f64>,
 }
 
 /// How the cycle average is integrated (plan.json `quadrature`).
@@ -58,23 +77,41 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
     let sw = sweep::expand_sweep(&inputs, &intervals)?;
     let name = inputs.route.value.name.clone();
     if a.dry_run {
-        for p in &sw.points {
-            println!(
-                "{:.0} km: {} conditions, polygon states at {:?} km",
-                p.interval_km,
-                p.expansion.conditions.len(),
-                p.expansion
-                    .nodes
-                    .iter()
-                    .map(|n| n.mileage_km)
-                    .collect::<Vec<_>>()
-            );
-        }
-        println!(
-            "{} intervals, {} distinct conditions",
-            sw.points.len(),
-            sw.conditions.len()
-        );
+        let sweep = DrySweep {
+            route: &name,
+            intervals: sw
+                .points
+                .iter()
+                .map(|p| DryInterval {
+                    interval_km: p.interval_km,
+                    conditions: p.expansion.conditions.len(),
+                    polygon_states_km: p.expansion.nodes.iter().map(|n| n.mileage_km).collect(),
+                })
+                .collect(),
+            distinct_conditions: sw.conditions.len(),
+        };
+        super::output_format::emit(
+            a.output.get(),
+            &format!("Interval sweep of {name}"),
+            &sweep,
+            || {
+                let km = crate::report::plot::fmt_tick;
+                for p in &sweep.intervals {
+                    let states: Vec<String> = p.polygon_states_km.iter().map(|&x| km(x)).collect();
+                    println!(
+                        "{} km: {} conditions, polygon states at [{}] km",
+                        km(p.interval_km),
+                        p.conditions,
+                        states.join(", ")
+                    );
+                }
+                println!(
+                    "{} intervals, {} distinct conditions",
+                    sweep.intervals.len(),
+                    sweep.distinct_conditions
+                );
+            },
+        )?;
         return Ok(super::EXIT_OK);
     }
     let out = a
@@ -107,7 +144,7 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         start,
         a.interval_reports.then_some(out.as_path()),
     )?;
-    write_and_print(&plan, &stats, &out, start)?;
+    write_and_print(&plan, &stats, &out, start, a.output.get())?;
     Ok(exit_code(&plan))
 }
 
@@ -221,9 +258,22 @@ pub(crate) fn write_and_print(
     stats: &ExecutionStats,
     out: &Path,
     start: Instant,
+    format: super::output_format::OutputFormat,
 ) -> crate::Result<()> {
+    use super::output_format::OutputFormat;
     let name = &plan.route;
     plan::render::write_all(plan, out)?;
+    match format {
+        OutputFormat::Text => {}
+        OutputFormat::Json => {
+            super::print_json(plan)?;
+            return Ok(());
+        }
+        OutputFormat::Markdown => {
+            print!("{}", plan::render::markdown(plan));
+            return Ok(());
+        }
+    }
     println!(
         "{name}: {} intervals, {} distinct conditions ({} simulated, {} from the cache) in {:.1} s",
         plan.intervals.len(),

@@ -1,4 +1,4 @@
-//! Progress of the commands that simulate (`run`, `plan`, `run-conditions`) on stderr:
+//! Progress of the commands that simulate (`run`, `plan`, `run-conditions`, `simulate`) on stderr:
 //! an `indicatif` bar on a terminal (steady tick, as wide as the terminal), plain timestamped
 //! log lines when stderr is not a terminal (a CI log: one line per finished condition, at most
 //! every 5 s, and a heartbeat every 60 s while none finishes), nothing with `--quiet`.
@@ -101,10 +101,12 @@ struct State {
     remaining: Option<f64>,
 }
 
-/// Progress of one batch of conditions.
+/// Progress of one batch of conditions, or of one simulation ([`Reporter::single`]).
 pub struct Reporter {
     mode: Mode,
     what: &'static str,
+    /// For one simulation: what is simulated (`simulating paper-combined`).
+    label: String,
     start: Instant,
     bar: Option<ProgressBar>,
     state: Mutex<State>,
@@ -129,6 +131,7 @@ impl Reporter {
         Reporter {
             mode,
             what,
+            label: String::new(),
             start: Instant::now(),
             bar,
             state: Mutex::new(State {
@@ -138,6 +141,58 @@ impl Reporter {
                 remaining: None,
             }),
         }
+    }
+
+    /// Progress of one simulation (`simulate`), fed with the fraction of the simulated time
+    /// through [`Reporter::fraction`]; log lines every 10 s.
+    pub fn single(mode: Mode, label: String) -> Reporter {
+        let r = Reporter::new(mode, "simulation");
+        if let Some(b) = &r.bar {
+            b.set_message(label.clone());
+        }
+        Reporter { label, ..r }
+    }
+
+    /// One simulation's fraction done (0..=1). Cheap enough to call at every progress tick of
+    /// the integrator: a lock and a clock read.
+    pub fn fraction(&self, fraction: f64) {
+        if self.mode == Mode::Quiet {
+            return;
+        }
+        let f = fraction.clamp(0.0, 1.0);
+        let now = self.start.elapsed().as_secs_f64();
+        let mut st = self.state.lock().expect("progress lock");
+        let due = now - st.last_line >= if self.mode == Mode::Log { 10.0 } else { 0.5 };
+        if !due && f < 1.0 {
+            if let Some(b) = &self.bar {
+                b.set_position((f * 1000.0).round() as u64);
+            }
+            return;
+        }
+        st.remaining = st.eta.update(now, f);
+        let eta = st
+            .remaining
+            .map_or("ETA –".into(), |r| format!("ETA {}", duration(r)));
+        match self.mode {
+            Mode::Terminal => {
+                if let Some(b) = &self.bar {
+                    b.set_position((f * 1000.0).round() as u64);
+                    b.set_message(format!("{}, {eta}", self.label));
+                }
+            }
+            Mode::Log => {
+                if f < 1.0 {
+                    self.line(&format!(
+                        "{}: {:.1} % of the simulated time, {}, {eta}",
+                        self.label,
+                        100.0 * f,
+                        duration(now)
+                    ));
+                }
+            }
+            Mode::Quiet => {}
+        }
+        st.last_line = now;
     }
 
     /// End the bar (and print the closing log line).

@@ -30,9 +30,46 @@ pub struct PsdArgs {
     /// right_y); default: from the column name.
     #[arg(long)]
     pub component: Option<String>,
-    /// Output CSV file.
+    /// Output file (CSV: spatial_frequency_per_m, psd_mm2_per_inv_m[, target_mm2_per_inv_m]).
     #[arg(long)]
     pub out: PathBuf,
+    /// Result on stdout as `--format text|json|markdown` (`--json` = json).
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
+}
+
+/// What `psd` prints.
+#[derive(serde::Serialize)]
+struct PsdOut {
+    file: String,
+    column: String,
+    samples: usize,
+    dx_m: f64,
+    overlap: f64,
+    segments: usize,
+    segment_m: f64,
+    out: String,
+    /// With --against: the octave-band ratios estimate/target (1 = agreement).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    comparison: Option<Comparison>,
+}
+
+#[derive(serde::Serialize)]
+struct Comparison {
+    spectrum: String,
+    /// Why there is no band, when there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    note: Option<String>,
+    bands: Vec<BandOut>,
+    worst_deviation_pct: Option<f64>,
+}
+
+#[derive(serde::Serialize)]
+struct BandOut {
+    min_wavelength_m: f64,
+    max_wavelength_m: f64,
+    bins: usize,
+    ratio: f64,
 }
 
 /// What a column's PSD should be compared with: Σ weight × S_component.
@@ -148,42 +185,74 @@ pub fn run(a: PsdArgs) -> crate::Result<u8> {
         out.push('\n');
     }
     write_atomic(&a.out, out.as_bytes())?;
-    println!(
-        "{} column {}: {} samples at {dx} m, Welch (Hann, {:.0} % overlap, {} segments of {} m) → {}",
-        a.file.display(),
-        a.column,
-        x.len(),
-        a.overlap * 100.0,
-        p.segments,
-        nperseg as f64 * dx,
-        a.out.display()
-    );
-    if let Some((spec, _)) = &target {
+    let comparison = target.as_ref().map(|(spec, _)| {
         // formulas.md §6 recipe: octave bands from 3 m up to segment/15, within the target band
         // and above the Nyquist wavelength.
         let hi = (nperseg as f64 * dx / 15.0).min(spec.band.max_m);
         let lo = 3.0f64.max(spec.band.min_m).max(2.0 * dx);
         let bands = octave_bands(lo, hi);
         let ratios = band_ratios(&p, target_at, &bands);
-        if ratios.is_empty() {
-            println!(
-                "no octave band between {lo} m and {hi} m: use a longer --segment-m or record"
-            );
-        } else {
-            println!(
-                "band ratio estimate/target of {} (1 = agreement):",
-                spec.name
-            );
-            let mut worst: f64 = 0.0;
-            for r in &ratios {
-                println!(
-                    "  {:>8.2}–{:<8.2} m  {:>4} bins  ratio {:.3}",
-                    r.band.min_m, r.band.max_m, r.bins, r.ratio
-                );
-                worst = worst.max((r.ratio - 1.0).abs());
-            }
-            println!("  worst deviation {:.1} %", worst * 100.0);
+        let worst = ratios
+            .iter()
+            .map(|r| (r.ratio - 1.0).abs())
+            .filter(|d| !d.is_nan())
+            .fold(None, |w: Option<f64>, d| Some(w.map_or(d, |w| w.max(d))));
+        Comparison {
+            spectrum: spec.name.clone(),
+            note: ratios.is_empty().then(|| {
+                format!("no octave band between {lo} m and {hi} m: use a longer --segment-m or record")
+            }),
+            bands: ratios
+                .iter()
+                .map(|r| BandOut {
+                    min_wavelength_m: r.band.min_m,
+                    max_wavelength_m: r.band.max_m,
+                    bins: r.bins,
+                    ratio: r.ratio,
+                })
+                .collect(),
+            worst_deviation_pct: worst.map(|w| w * 100.0),
         }
-    }
+    });
+    let result = PsdOut {
+        file: a.file.display().to_string(),
+        column: a.column.clone(),
+        samples: x.len(),
+        dx_m: dx,
+        overlap: a.overlap,
+        segments: p.segments,
+        segment_m: nperseg as f64 * dx,
+        out: a.out.display().to_string(),
+        comparison,
+    };
+    super::output_format::emit(a.output.get(), "Welch PSD", &result, || {
+        println!(
+            "{} column {}: {} samples at {dx} m, Welch (Hann, {:.0} % overlap, {} segments of {} m) → {}",
+            result.file,
+            result.column,
+            result.samples,
+            result.overlap * 100.0,
+            result.segments,
+            result.segment_m,
+            result.out
+        );
+        if let Some(c) = &result.comparison {
+            if let Some(n) = &c.note {
+                println!("{n}");
+            } else {
+                println!("band ratio estimate/target of {} (1 = agreement):", c.spectrum);
+                for r in &c.bands {
+                    println!(
+                        "  {:>8.2}–{:<8.2} m  {:>4} bins  ratio {:.3}",
+                        r.min_wavelength_m, r.max_wavelength_m, r.bins, r.ratio
+                    );
+                }
+                println!(
+                    "  worst deviation {:.1} %",
+                    c.worst_deviation_pct.unwrap_or(0.0)
+                );
+            }
+        }
+    })?;
     Ok(super::EXIT_OK)
 }

@@ -71,9 +71,8 @@ pub struct RainflowArgs {
     /// size are ignored.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub hysteresis: f64,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
 }
 
 #[derive(Serialize)]
@@ -364,8 +363,9 @@ pub fn run(a: RainflowArgs) -> crate::Result<u8> {
         residue: counted.residue,
         binning,
     };
-    if a.json {
-        super::print_json(&out)?;
+    let f = a.output.get();
+    if f != super::output_format::OutputFormat::Text {
+        super::output_format::emit(f, "Rainflow count", &out, || {})?;
     } else {
         println!(
             "{} `{}`: {} samples, {} reversals, {:?} rule, {:?} residue: {} cycles (total count {})",
@@ -379,7 +379,7 @@ pub fn run(a: RainflowArgs) -> crate::Result<u8> {
         }
         if rows.len() > 20 {
             println!(
-                "… {} more (largest ranges shown; --json lists all)",
+                "… {} more (largest ranges shown; --format json lists all)",
                 rows.len() - 20
             );
         }

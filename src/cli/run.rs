@@ -2,6 +2,7 @@
 //! before any simulation), expands the route into conditions, simulates the ones not in the
 //! cache in parallel, aggregates and writes the report folder.
 
+use super::output_format::OutputFormat;
 use super::progress::{Mode, Reporter};
 use crate::route::cache::Cache;
 use crate::route::execute::execute;
@@ -30,9 +31,45 @@ pub struct RunArgs {
     /// With --rules: also write JUnit XML (one test case per rule × scope).
     #[arg(long, requires = "rules")]
     pub junit: Option<PathBuf>,
-    /// With --rules: format of the rule table on stdout.
-    #[arg(long, value_enum, default_value = "text", requires = "rules")]
-    pub format: crate::rules::Format,
+    /// Result on stdout as `--format text|json|markdown` (`--json` = json): without --rules a
+    /// summary of the run; with --rules the rule table, in JSON exactly as `axlelife check
+    /// --format json` prints it (the summary then goes to stderr).
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
+}
+
+/// `run --dry-run`: the conditions the route expands into.
+#[derive(Debug, serde::Serialize)]
+struct DryRun<'a> {
+    route: &'a str,
+    conditions: usize,
+    list: Vec<DryRunCondition<'a>>,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct DryRunCondition<'a> {
+    id: &'a str,
+    speed_kmh: f64,
+    payload_kg: f64,
+    polygon_mm: Vec<f64>,
+    seed: u64,
+    /// The seed as text (above 2^53 a JSON number loses digits in many tools).
+    seed_text: String,
+}
+
+/// What `run` prints with `--format json|markdown` (without --rules).
+#[derive(Debug, serde::Serialize)]
+struct RunSummary<'a> {
+    route: &'a str,
+    conditions: usize,
+    simulated: usize,
+    from_cache: usize,
+    wall_time_s: f64,
+    worst_bearing: &'a str,
+    l10_km: f64,
+    l10_years: f64,
+    numerically_healthy: bool,
+    out: String,
 }
 
 /// How the commands that simulate run: cache, threads (`run` and `plan`).
@@ -94,21 +131,48 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(&name));
     if a.dry_run {
-        for (c, id) in exp.conditions.iter().zip(&exp.ids) {
-            let polygon: Vec<String> = c
-                .polygon
-                .iter()
-                .map(|h| crate::report::plot::fmt_tick(significant(h.amplitude_mm, 6)))
-                .collect();
-            println!(
-                "{id} {} km/h payload {} kg polygon [{}] mm seed {}",
-                crate::report::plot::fmt_tick(significant(c.speed_kmh, 6)),
-                crate::report::plot::fmt_tick(significant(c.payload_kg, 6)),
-                polygon.join(", "),
-                c.seed
-            );
-        }
-        println!("{} conditions", exp.conditions.len());
+        let rows: Vec<DryRunCondition> = exp
+            .conditions
+            .iter()
+            .zip(&exp.ids)
+            .map(|(c, id)| DryRunCondition {
+                id,
+                speed_kmh: significant(c.speed_kmh, 6),
+                payload_kg: significant(c.payload_kg, 6),
+                polygon_mm: c
+                    .polygon
+                    .iter()
+                    .map(|h| significant(h.amplitude_mm, 6))
+                    .collect(),
+                seed: c.seed,
+                seed_text: c.seed.to_string(),
+            })
+            .collect();
+        let list = DryRun {
+            route: &name,
+            conditions: rows.len(),
+            list: rows,
+        };
+        super::output_format::emit(
+            a.output.get(),
+            &format!("Conditions of {name}"),
+            &list,
+            || {
+                let tick = |x: f64| crate::report::plot::fmt_tick(x);
+                for c in &list.list {
+                    let polygon: Vec<String> = c.polygon_mm.iter().map(|&x| tick(x)).collect();
+                    println!(
+                        "{} {} km/h payload {} kg polygon [{}] mm seed {}",
+                        c.id,
+                        tick(c.speed_kmh),
+                        tick(c.payload_kg),
+                        polygon.join(", "),
+                        c.seed
+                    );
+                }
+                println!("{} conditions", list.conditions);
+            },
+        )?;
         return Ok(super::EXIT_OK);
     }
     // The output folder must be usable before hours of simulation.
@@ -141,27 +205,48 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
     };
     crate::report::write_all(&report, &out)?;
     let worst = report.worst()?;
-    println!(
-        "{name}: {} conditions ({} simulated, {} from the cache) in {:.1} s; worst bearing {}: L10 = {:.3e} km ({:.1} years)",
+    let wall = start.elapsed().as_secs_f64();
+    let lines = format!(
+        "{name}: {} conditions ({} simulated, {} from the cache) in {wall:.1} s; worst bearing {}: L10 = {:.3e} km ({:.1} years)\nwrote {}/report.json, report.md, report.html and tables\n",
         exp.conditions.len(),
         stats.simulated,
         stats.from_cache,
-        start.elapsed().as_secs_f64(),
         worst.id,
         worst.l10_km,
-        worst.l10_years
-    );
-    println!(
-        "wrote {}/report.json, report.md, report.html and tables",
+        worst.l10_years,
         out.display()
     );
-    if report.numerical_health.as_ref().is_some_and(|h| !h.healthy) {
+    let healthy = !report.numerical_health.as_ref().is_some_and(|h| !h.healthy);
+    if !healthy {
         if let Some(text) = report.numerical_health_summary() {
             eprintln!("warning: {text}");
         }
     }
+    let format = a.output.get();
+    match (&outcome, format) {
+        (Some(_), OutputFormat::Json) => eprint!("{lines}"),
+        (_, OutputFormat::Text) => print!("{lines}"),
+        (Some(_), OutputFormat::Markdown) => print!("{}\n", lines.replace('\n', "\n\n").trim_end()),
+        (None, f) => super::output_format::emit(
+            f,
+            &format!("Route assessment: {name}"),
+            &RunSummary {
+                route: &name,
+                conditions: exp.conditions.len(),
+                simulated: stats.simulated,
+                from_cache: stats.from_cache,
+                wall_time_s: wall,
+                worst_bearing: &worst.id,
+                l10_km: worst.l10_km,
+                l10_years: worst.l10_years,
+                numerically_healthy: healthy,
+                out: out.display().to_string(),
+            },
+            || {},
+        )?,
+    }
     match &outcome {
-        Some(o) => super::check::print_outcome(o, a.format, a.junit.as_deref()),
+        Some(o) => super::check::print_outcome(o, format.into(), a.junit.as_deref()),
         None => Ok(super::EXIT_OK),
     }
 }

@@ -37,6 +37,39 @@ pub struct RunConditionsArgs {
     /// No progress on stderr (otherwise a bar on a terminal, timestamped lines in a log).
     #[arg(long, short)]
     pub quiet: bool,
+    /// Result on stdout as `--format text|json|markdown` (`--json` = json).
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
+}
+
+/// What `run-conditions` prints.
+#[derive(serde::Serialize)]
+struct ShardOut {
+    shard: String,
+    /// Where the shard came from (flag, scheduler variables).
+    source: String,
+    conditions: usize,
+    of: usize,
+    cost_s: f64,
+    total_cost_s: f64,
+    /// With --dry-run: the shard's conditions and their estimated costs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    list: Option<Vec<ShardCondition>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    simulated: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    already_in_store: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    corrupt_recomputed: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wall_time_s: Option<f64>,
+    store: String,
+}
+
+#[derive(serde::Serialize)]
+struct ShardCondition {
+    id: String,
+    cost_s: f64,
 }
 
 /// Absolute form of a user path (before changing into the plan's directory).
@@ -75,13 +108,43 @@ pub fn run(a: RunConditionsArgs) -> crate::Result<u8> {
         .filter(|&i| assignment[i] == shard.index)
         .collect();
     let cost: f64 = mine.iter().map(|&i| costs[i]).sum();
-    println!(
+    let format = a.output.get();
+    let mut result = ShardOut {
+        shard: shard.to_string(),
+        source: source.to_string(),
+        conditions: mine.len(),
+        of: ids.len(),
+        cost_s: cost,
+        total_cost_s: plan.total_cost_s,
+        list: None,
+        simulated: None,
+        already_in_store: None,
+        corrupt_recomputed: None,
+        wall_time_s: None,
+        store: store.display().to_string(),
+    };
+    let head = format!(
         "shard {shard} ({source}): {} of {} conditions, {cost:.1} of {:.1} CPU-s estimated",
         mine.len(),
         ids.len(),
         plan.total_cost_s
     );
+    if format == super::output_format::OutputFormat::Text {
+        println!("{head}");
+    }
     if a.dry_run {
+        if format != super::output_format::OutputFormat::Text {
+            result.list = Some(
+                mine.iter()
+                    .map(|&i| ShardCondition {
+                        id: ids[i].clone(),
+                        cost_s: costs[i],
+                    })
+                    .collect(),
+            );
+            super::output_format::emit(format, "Shard", &result, || {})?;
+            return Ok(super::EXIT_OK);
+        }
         use std::io::Write;
         let mut o = std::io::stdout().lock();
         for &i in &mine {
@@ -102,13 +165,19 @@ pub fn run(a: RunConditionsArgs) -> crate::Result<u8> {
     let bar = super::progress::Reporter::new(super::progress::Mode::detect(a.quiet), "condition");
     let (_, stats) = execute(&conditions, &my_ids, Some(&cache), threads, &bar)?;
     bar.finish();
-    println!(
-        "shard {shard}: {} simulated, {} already in {} ({} corrupt entries recomputed) in {:.1} s",
-        stats.simulated,
-        stats.from_cache,
-        store.display(),
-        stats.corrupt.len(),
-        start.elapsed().as_secs_f64()
-    );
+    result.simulated = Some(stats.simulated);
+    result.already_in_store = Some(stats.from_cache);
+    result.corrupt_recomputed = Some(stats.corrupt.len());
+    result.wall_time_s = Some(start.elapsed().as_secs_f64());
+    super::output_format::emit(format, "Shard", &result, || {
+        println!(
+            "shard {shard}: {} simulated, {} already in {} ({} corrupt entries recomputed) in {:.1} s",
+            stats.simulated,
+            stats.from_cache,
+            store.display(),
+            stats.corrupt.len(),
+            start.elapsed().as_secs_f64()
+        );
+    })?;
     Ok(super::EXIT_OK)
 }

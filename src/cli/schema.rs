@@ -4,17 +4,31 @@ use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct SchemaArgs {
-    /// Directory to write `<kind>.schema.json` files into.
+    /// Output folder (a directory, created if missing) for the `<kind>.schema.json` files.
     #[arg(long, default_value = "schemas")]
     pub out: PathBuf,
+    /// Result on stdout as `--format text|json|markdown` (`--json` = json): the files written.
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
 }
 
 pub fn run(a: SchemaArgs) -> crate::Result<u8> {
     std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
+    let mut written = Vec::new();
     for (name, text) in crate::config::schemas() {
         let p = a.out.join(name);
         crate::report_io::write_atomic(&p, text.as_bytes())?;
-        println!("wrote {}", p.display());
+        written.push(p.display().to_string());
     }
+    #[derive(serde::Serialize)]
+    struct Written {
+        written: Vec<String>,
+    }
+    let w = Written { written };
+    super::output_format::emit(a.output.get(), "JSON Schemas", &w, || {
+        for p in &w.written {
+            println!("wrote {p}");
+        }
+    })?;
     Ok(super::EXIT_OK)
 }

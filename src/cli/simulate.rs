@@ -8,14 +8,13 @@ use crate::report_io::{write_atomic, write_parquet};
 use crate::Error;
 use clap::Args;
 use serde::Serialize;
-use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// Case file (built-in case name or path).
     pub case: String,
-    /// Output directory for summary.json and histories.parquet.
+    /// Output folder (a directory, created if missing) for summary.json and histories.parquet.
     #[arg(long)]
     pub out: PathBuf,
     /// Override the case's simulated duration, s.
@@ -24,6 +23,13 @@ pub struct SimulateArgs {
     /// Override the case's seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// No progress on stderr (otherwise a bar on a terminal, timestamped lines in a log).
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Result on stdout as `--format text|json|markdown` (`--json` = json): text two lines,
+    /// json the summary (as summary.json), markdown the summary as tables.
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
 }
 
 #[derive(Serialize)]
@@ -165,13 +171,11 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
             .collect(),
     );
     std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
-    let show = std::io::stderr().is_terminal();
-    let progress = |f: f64| {
-        if show {
-            eprint!("\rsimulating {}: {:5.1} %", case.name, 100.0 * f);
-            let _ = std::io::stderr().flush();
-        }
-    };
+    let bar = super::progress::Reporter::single(
+        super::progress::Mode::detect(a.quiet),
+        format!("simulating {}", case.name),
+    );
+    let progress = |f: f64| bar.fraction(f);
     let result = run_wheelset(
         WheelsetRun {
             vehicle: &vehicle,
@@ -188,9 +192,7 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
         },
         progress,
     )?;
-    if show {
-        eprintln!();
-    }
+    bar.finish();
     let stat = |name: &str| {
         let i = result
             .channel_names
@@ -249,21 +251,28 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
         realtime_factor: result.run.realtime_factor(),
     };
     write_outputs(&a.out, &summary, &result.recorded, &result.recorder)?;
-    println!(
-        "{}: peak wheel–rail force {:.1} kN (static {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
-        case.name,
-        summary.wheel_rail_force[0].peak_n.max(summary.wheel_rail_force[1].peak_n) / 1e3,
-        result.static_wheel_load_n / 1e3,
-        result.run.steps,
-        result.run.time_step_s,
-        summary.realtime_factor
-    );
     if let Some(w) = crate::dynamics::simulate::health_warning(&summary.numerical_health) {
         eprintln!("{w}");
     }
-    println!(
-        "wrote {}/summary.json and histories.parquet",
-        a.out.display()
-    );
+    super::output_format::emit(
+        a.output.get(),
+        &format!("Simulation: {}", case.name),
+        &summary,
+        || {
+            println!(
+                "{}: peak wheel–rail force {:.1} kN (static {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
+                case.name,
+                summary.wheel_rail_force[0].peak_n.max(summary.wheel_rail_force[1].peak_n) / 1e3,
+                result.static_wheel_load_n / 1e3,
+                result.run.steps,
+                result.run.time_step_s,
+                summary.realtime_factor
+            );
+            println!(
+                "wrote {}/summary.json and histories.parquet",
+                a.out.display()
+            );
+        },
+    )?;
     Ok(super::EXIT_OK)
 }

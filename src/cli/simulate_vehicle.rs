@@ -11,7 +11,6 @@ use crate::dynamics::vehicle_case::{
 use crate::excitation::spectra::Spectrum;
 use crate::Error;
 use serde::Serialize;
-use std::io::{IsTerminal, Write};
 
 #[derive(Serialize)]
 struct CurveSummary {
@@ -172,21 +171,11 @@ pub fn run(
         None => None,
     };
     std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
-    let show = std::io::stderr().is_terminal();
-    let started = std::time::Instant::now();
-    let progress = |f: f64| {
-        if show {
-            let el = started.elapsed().as_secs_f64();
-            let eta = if f > 0.0 { el * (1.0 - f) / f } else { 0.0 };
-            eprint!(
-                "\rsimulating {}: {:5.1} %  ETA {:4.0} s ",
-                case.name,
-                100.0 * f,
-                eta
-            );
-            let _ = std::io::stderr().flush();
-        }
-    };
+    let bar = super::progress::Reporter::single(
+        super::progress::Mode::detect(a.quiet),
+        format!("simulating {}", case.name),
+    );
+    let progress = |f: f64| bar.fraction(f);
     let r = run_vehicle_case(
         VehicleCaseInputs {
             case,
@@ -200,9 +189,7 @@ pub fn run(
         },
         progress,
     )?;
-    if show {
-        eprintln!();
-    }
+    bar.finish();
     let mut excitation = Vec::new();
     if !case.excitation.wheel_polygon.is_empty() {
         excitation.push("wheel_polygon".to_string());
@@ -287,21 +274,28 @@ pub fn run(
         static_solve_wall_s: r.info.static_solve_wall_s,
     };
     super::simulate::write_outputs(&a.out, &summary, &summary.histories, &r.recorder)?;
-    println!(
-        "{}: peak roller–outer-raceway load {:.2} kN (static bearing load {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
-        case.name,
-        peak_max / 1e3,
-        r.info.static_bearing_load_n / 1e3,
-        r.info.run.steps,
-        r.info.run.time_step_s,
-        summary.realtime_factor
-    );
     if let Some(w) = crate::dynamics::simulate::health_warning(&summary.numerical_health) {
         eprintln!("{w}");
     }
-    println!(
-        "wrote {}/summary.json and histories.parquet",
-        a.out.display()
-    );
+    super::output_format::emit(
+        a.output.get(),
+        &format!("Simulation: {}", case.name),
+        &summary,
+        || {
+            println!(
+                "{}: peak roller–outer-raceway load {:.2} kN (static bearing load {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
+                case.name,
+                peak_max / 1e3,
+                r.info.static_bearing_load_n / 1e3,
+                r.info.run.steps,
+                r.info.run.time_step_s,
+                summary.realtime_factor
+            );
+            println!(
+                "wrote {}/summary.json and histories.parquet",
+                a.out.display()
+            );
+        },
+    )?;
     Ok(super::EXIT_OK)
 }

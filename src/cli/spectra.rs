@@ -4,9 +4,8 @@ use serde::Serialize;
 
 #[derive(Debug, Args)]
 pub struct SpectraArgs {
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
 }
 
 #[derive(Serialize)]
@@ -48,8 +47,9 @@ pub fn run(a: SpectraArgs) -> crate::Result<u8> {
             }
         })
         .collect();
-    if a.json {
-        super::print_json(&rows)?;
+    let f = a.output.get();
+    if f != super::output_format::OutputFormat::Text {
+        super::output_format::emit(f, "Built-in track irregularity spectra", &rows, || {})?;
         return Ok(super::EXIT_OK);
     }
     println!("Built-in track irregularity spectra: one-sided PSD, mm²/(1/m) vs f in 1/m.");

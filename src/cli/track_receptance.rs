@@ -20,12 +20,12 @@ pub struct TrackReceptanceArgs {
     /// Where on the rail the force is applied and the displacement measured.
     #[arg(long, value_enum, default_value = "mid-span")]
     pub position: Position,
-    /// CSV file for the curve (frequency_hz, receptance_m_per_n, phase_deg), 10 Hz to 3 kHz.
+    /// Output file (CSV) for the curve (frequency_hz, receptance_m_per_n, phase_deg), 10 Hz to
+    /// 3 kHz. With --format or --json the characteristic values are printed.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Print the characteristic values as JSON.
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
 }
 
 #[derive(Serialize)]
@@ -48,12 +48,12 @@ const SUPPORTS: usize = 60;
 const F_MAX_MODES_HZ: f64 = 6000.0;
 
 pub fn run(a: TrackReceptanceArgs) -> crate::Result<u8> {
-    if a.out.is_none() && !a.json {
-        return Err(
-            crate::InputError::new("nothing to do: give --out FILE.csv and/or --json")
-                .field("--out")
-                .into(),
-        );
+    if a.out.is_none() && !a.output.given() {
+        return Err(crate::InputError::new(
+            "nothing to do: give --out FILE.csv and/or --format text|json|markdown (or --json)",
+        )
+        .field("--out")
+        .into());
     }
     let spec = config::load::<TrackSpec>("track", &a.track)?.value;
     let t = VerticalTrack::new(
@@ -80,9 +80,9 @@ pub fn run(a: TrackReceptanceArgs) -> crate::Result<u8> {
         }
         crate::report_io::write_atomic(out, csv.as_bytes())?;
     }
-    if a.json {
+    if a.output.given() {
         let c = t.characteristics();
-        super::print_json(&Output {
+        let o = Output {
             track: spec.name.clone(),
             position: match a.position {
                 Position::MidSpan => "mid-span",
@@ -96,7 +96,29 @@ pub fn run(a: TrackReceptanceArgs) -> crate::Result<u8> {
             pad_damping_ratio: c.pad_damping_ratio,
             modes: t.modes(),
             window_m: t.length(),
+        };
+        super::output_format::emit(a.output.get(), "Track receptance", &o, || {
+            use super::output_format::human;
+            println!(
+                "track {} ({}): static receptance {} m/N; pinned-pinned {} Hz (theory {} Hz); \
+                 rail on pad {} Hz (theory {} Hz), pad damping ratio {}; {} modes on {} m",
+                o.track,
+                o.position,
+                human(o.static_receptance_m_per_n),
+                human(o.pinned_pinned_hz),
+                human(o.pinned_pinned_theory_hz),
+                human(o.rail_on_pad_resonance_hz),
+                human(o.rail_on_pad_theory_hz),
+                human(o.pad_damping_ratio),
+                o.modes,
+                human(o.window_m)
+            );
         })?;
+    }
+    if let Some(out) = &a.out {
+        if !a.output.given() {
+            println!("wrote {}", out.display());
+        }
     }
     Ok(super::EXIT_OK)
 }
