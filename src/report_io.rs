@@ -25,10 +25,44 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
         f.sync_all()?;
         std::fs::rename(&tmp, path)
     };
+    if path.is_dir() {
+        return Err(crate::InputError::new(
+            "is a directory; give a file name for the output".to_string(),
+        )
+        .in_file(path)
+        .into());
+    }
     write().map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         Error::io(path, e)
     })
+}
+
+/// Check before any work that `path` can be written as an output file: not a directory, in a
+/// folder that exists. `flag` names the option in the message.
+pub fn check_output_file(path: &Path, flag: &str) -> crate::Result<()> {
+    let err = |why: String| -> Error {
+        crate::InputError::new(why)
+            .field(flag)
+            .value(path.display())
+            .into()
+    };
+    if path.is_dir() {
+        return Err(err(
+            "is a directory; give a file name for the output (e.g. DIR/result.csv)".into(),
+        ));
+    }
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        return Err(err(format!(
+            "the folder {} does not exist (or is not a directory); create it first",
+            parent.display()
+        )));
+    }
+    Ok(())
 }
 
 /// Check before any work that `dir` can take output: it is a directory, or its nearest existing

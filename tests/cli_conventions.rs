@@ -168,3 +168,37 @@ fn run_dry_run_in_every_format() {
     assert_eq!(p["distinct_conditions"], 108);
     assert_eq!(p["intervals"].as_array().unwrap().len(), 11);
 }
+
+#[test]
+fn out_of_the_wrong_kind_is_a_clear_input_error_for_every_command() {
+    std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("afile");
+    std::fs::write(&file, "x").unwrap();
+    let (f, d) = (file.to_str().unwrap(), dir.path().to_str().unwrap());
+    let missing = dir.path().join("no/such/folder/x.csv");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["schema", "--out", f], "not a directory"),
+        (vec!["simulate", "wheelset-dipped-joint", "--out", f], "not a directory"),
+        (vec!["conditions", "reference-hsr", "--out", d], "is a directory"),
+        (vec!["track-receptance", "--out", d], "is a directory"),
+        (
+            vec!["irregularity", "--spectrum", "cn-hsr-ballastless", "--length-m", "100"],
+            "is a directory",
+        ),
+        (
+            vec!["conditions", "reference-hsr", "--out", missing.to_str().unwrap()],
+            "does not exist",
+        ),
+    ];
+    for (mut args, want) in cases {
+        if args[0] == "irregularity" {
+            args.extend(["--dx-m", "0.25", "--seed", "1", "--out", d]);
+        }
+        let r = axlelife(&args);
+        assert_eq!(r.code, 2, "{args:?}: {}{}", r.stdout, r.stderr);
+        assert!(r.stderr.contains(want), "{args:?}: {}", r.stderr);
+        assert!(!r.stderr.contains("os error"), "{args:?}: {}", r.stderr);
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "x");
+}

@@ -55,6 +55,7 @@ struct BalanceOut {
 const BALANCE_AT: [usize; 3] = [3, 10, 32];
 
 pub fn run(a: ConditionsArgs) -> crate::Result<u8> {
+    crate::report_io::check_output_file(&a.out, "--out")?;
     let intervals = match &a.intervals_km {
         Some(t) => Some(route::sweep::parse_intervals(t, "--intervals-km")?),
         None => None,

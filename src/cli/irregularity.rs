@@ -83,6 +83,7 @@ struct MeasuredOut {
 }
 
 pub fn run(a: IrregularityArgs) -> crate::Result<u8> {
+    crate::report_io::check_output_file(&a.out, "--out")?;
     let mut v = Validator::for_cli();
     v.range("--scale", a.scale, 0.0, 100.0);
     v.range("--dx-m", a.dx_m, 1e-3, 10.0);

@@ -13,6 +13,7 @@ pub struct SchemaArgs {
 }
 
 pub fn run(a: SchemaArgs) -> crate::Result<u8> {
+    crate::report_io::check_output_dir(&a.out, "--out")?;
     std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
     let mut written = Vec::new();
     for (name, text) in crate::config::schemas() {

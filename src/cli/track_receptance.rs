@@ -55,6 +55,9 @@ pub fn run(a: TrackReceptanceArgs) -> crate::Result<u8> {
         .field("--out")
         .into());
     }
+    if let Some(out) = &a.out {
+        crate::report_io::check_output_file(out, "--out")?;
+    }
     let spec = config::load::<TrackSpec>("track", &a.track)?.value;
     let t = VerticalTrack::new(
         &spec,
