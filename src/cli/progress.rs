@@ -150,6 +150,8 @@ impl Reporter {
         if let Some(b) = &r.bar {
             b.set_message(label.clone());
         }
+        // The first log line after 10 s: a short run stays silent.
+        r.state.lock().expect("progress lock").last_line = 0.0;
         Reporter { label, ..r }
     }
 
