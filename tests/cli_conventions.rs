@@ -120,7 +120,10 @@ fn every_command_that_prints_a_result_takes_format_and_json_and_says_what_out_is
         if let Some(out) = arg("out") {
             let help = out.get_help().map(|h| h.to_string()).unwrap_or_default();
             let says = help.contains("file") || help.contains("director");
-            assert!(says, "{name}: --out help does not say file or directory: {help}");
+            assert!(
+                says,
+                "{name}: --out help does not say file or directory: {help}"
+            );
         }
     }
 }
@@ -140,7 +143,11 @@ fn json_and_format_json_print_the_same_and_markdown_is_tables() {
         serde_json::from_str::<serde_json::Value>(&a.stdout).unwrap();
         let m = axlelife(&[args, &["--format", "markdown"]].concat());
         assert_eq!(m.code, 0);
-        assert!(m.stdout.starts_with("## ") && m.stdout.contains("|---|"), "{}", m.stdout);
+        assert!(
+            m.stdout.starts_with("## ") && m.stdout.contains("|---|"),
+            "{}",
+            m.stdout
+        );
         let both = axlelife(&[args, &["--json", "--format", "text"]].concat());
         assert_eq!(both.code, 2, "{args:?}: --json and --format conflict");
     }
@@ -179,15 +186,32 @@ fn out_of_the_wrong_kind_is_a_clear_input_error_for_every_command() {
     let missing = dir.path().join("no/such/folder/x.csv");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["schema", "--out", f], "not a directory"),
-        (vec!["simulate", "wheelset-dipped-joint", "--out", f], "not a directory"),
-        (vec!["conditions", "reference-hsr", "--out", d], "is a directory"),
+        (
+            vec!["simulate", "wheelset-dipped-joint", "--out", f],
+            "not a directory",
+        ),
+        (
+            vec!["conditions", "reference-hsr", "--out", d],
+            "is a directory",
+        ),
         (vec!["track-receptance", "--out", d], "is a directory"),
         (
-            vec!["irregularity", "--spectrum", "cn-hsr-ballastless", "--length-m", "100"],
+            vec![
+                "irregularity",
+                "--spectrum",
+                "cn-hsr-ballastless",
+                "--length-m",
+                "100",
+            ],
             "is a directory",
         ),
         (
-            vec!["conditions", "reference-hsr", "--out", missing.to_str().unwrap()],
+            vec![
+                "conditions",
+                "reference-hsr",
+                "--out",
+                missing.to_str().unwrap(),
+            ],
             "does not exist",
         ),
     ];

@@ -246,7 +246,10 @@ fn every_command_in_the_docs_runs() {
                 }
             }
         }
-        per_doc.push(format!("{doc}: {n} commands, {:.1} s", t.elapsed().as_secs_f64()));
+        per_doc.push(format!(
+            "{doc}: {n} commands, {:.1} s",
+            t.elapsed().as_secs_f64()
+        ));
     }
     eprintln!(
         "{ran} ran, {dry} as --dry-run, {parsed} parsed only, {:.1} s\n{}",
@@ -280,13 +283,15 @@ fn the_convention_is_followed() {
     // Placeholders belong in ```text synopses: a runnable line holding one would fail to run
     // or, worse, run something else.
     for doc in docs() {
-        let md = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(&doc))
-            .unwrap();
+        let md = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(&doc)).unwrap();
         for it in items(&doc, &md) {
             if let Item::Cmd(c) = it {
                 for a in &c.args {
                     assert!(
-                        !a.contains('<') && !a.starts_with('[') && !a.contains('…') && !a.contains('*'),
+                        !a.contains('<')
+                            && !a.starts_with('[')
+                            && !a.contains('…')
+                            && !a.contains('*'),
                         "{doc}: `{}`: placeholder {a} in a runnable ```sh line (use ```text)",
                         c.line
                     );

@@ -351,6 +351,9 @@ fn report_and_plan_print_without_stranded_headings_and_stay_self_contained() {
             assert!(print.contains(rule), "{name}: {rule}");
         }
         assert!(style.contains("@page{size:A4"), "{name}");
-        assert!(!page.contains("<link") && !page.contains("<script"), "{name}");
+        assert!(
+            !page.contains("<link") && !page.contains("<script"),
+            "{name}"
+        );
     }
 }

@@ -159,8 +159,7 @@ pub fn run(a: IrregularityArgs) -> crate::Result<u8> {
             .map(|c| {
                 let x = &profile.component(c)[..rows];
                 let mean = x.iter().sum::<f64>() / rows as f64;
-                let rms =
-                    (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / rows as f64).sqrt();
+                let rms = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / rows as f64).sqrt();
                 ComponentOut {
                     component: c.name(),
                     rms_mm: rms,

@@ -123,8 +123,7 @@ fn section(s: &mut String, level: usize, title: &str, v: &Value) {
     let _ = writeln!(s, "{} {}\n", "#".repeat(level.min(6)), title);
     match v {
         Value::Object(m) => {
-            let scalars: Vec<(&String, &Value)> =
-                m.iter().filter(|(_, x)| is_cell(x)).collect();
+            let scalars: Vec<(&String, &Value)> = m.iter().filter(|(_, x)| is_cell(x)).collect();
             if !scalars.is_empty() {
                 s.push_str("| field | value |\n|---|---|\n");
                 for (k, x) in scalars {

@@ -201,7 +201,9 @@ pub fn run(a: PsdArgs) -> crate::Result<u8> {
         Comparison {
             spectrum: spec.name.clone(),
             note: ratios.is_empty().then(|| {
-                format!("no octave band between {lo} m and {hi} m: use a longer --segment-m or record")
+                format!(
+                    "no octave band between {lo} m and {hi} m: use a longer --segment-m or record"
+                )
             }),
             bands: ratios
                 .iter()
@@ -241,7 +243,10 @@ pub fn run(a: PsdArgs) -> crate::Result<u8> {
             if let Some(n) = &c.note {
                 println!("{n}");
             } else {
-                println!("band ratio estimate/target of {} (1 = agreement):", c.spectrum);
+                println!(
+                    "band ratio estimate/target of {} (1 = agreement):",
+                    c.spectrum
+                );
                 for r in &c.bands {
                     println!(
                         "  {:>8.2}–{:<8.2} m  {:>4} bins  ratio {:.3}",

@@ -216,7 +216,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         worst.l10_years,
         out.display()
     );
-    let healthy = !report.numerical_health.as_ref().is_some_and(|h| !h.healthy);
+    let healthy = report.numerical_health.as_ref().is_none_or(|h| h.healthy);
     if !healthy {
         if let Some(text) = report.numerical_health_summary() {
             eprintln!("warning: {text}");
@@ -226,7 +226,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
     match (&outcome, format) {
         (Some(_), OutputFormat::Json) => eprint!("{lines}"),
         (_, OutputFormat::Text) => print!("{lines}"),
-        (Some(_), OutputFormat::Markdown) => print!("{}\n", lines.replace('\n', "\n\n").trim_end()),
+        (Some(_), OutputFormat::Markdown) => println!("{}", lines.replace('\n', "\n\n").trim_end()),
         (None, f) => super::output_format::emit(
             f,
             &format!("Route assessment: {name}"),

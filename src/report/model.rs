@@ -662,8 +662,8 @@ impl Report {
              reprofiling, {:.3} mm): no contact for {:.1} % of the window, wheel load up to {:.0} kN \
              ({:.1} × its mean). The bearing loads of these conditions are impact loads when the \
              wheel lands again: they depend strongly on the polygon amplitudes and on the model's \
-             elastic (undamped) roller contacts, so check them against measured axle-box loads \
-             before relying on them. Largest dynamic factor over all conditions {max_f:.2}.",
+             roller contacts (elastic, with the bearing's contact damping) and rigid wheelsets, so \
+             check them against measured axle-box loads before relying on them. Largest dynamic factor over all conditions {max_f:.2}.",
             lost.len(),
             with.len(),
             100.0 * km / total.max(f64::MIN_POSITIVE),
