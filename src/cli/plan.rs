@@ -95,7 +95,7 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
             &format!("Interval sweep of {name}"),
             &sweep,
             || {
-                let km = crate::report::plot::fmt_tick;
+                let km = super::output_format::human;
                 for p in &sweep.intervals {
                     let states: Vec<String> = p.polygon_states_km.iter().map(|&x| km(x)).collect();
                     println!(

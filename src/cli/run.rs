@@ -158,7 +158,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
             &format!("Conditions of {name}"),
             &list,
             || {
-                let tick = |x: f64| crate::report::plot::fmt_tick(x);
+                let tick = super::output_format::human;
                 for c in &list.list {
                     let polygon: Vec<String> = c.polygon_mm.iter().map(|&x| tick(x)).collect();
                     println!(
