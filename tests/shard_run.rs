@@ -754,6 +754,28 @@ fn merge_of_an_interval_sweep_writes_the_plan_that_plan_writes() {
     assert!(r.stdout.contains("recommended interval"), "{}", r.stdout);
     let merged = d.path().join("merged/small-shard-plan/plan.json");
     assert!(merged.is_file(), "{}", r.stdout);
+    // `--format json`: one JSON document on stdout (the lines go to stderr), per route the
+    // checks as `check --format json` prints them and the plan's recommendation.
+    let j = run_in(
+        d.path(),
+        &[
+            "merge",
+            "sweep.json",
+            "--store",
+            "store",
+            "--out",
+            "merged-json",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(j.code, 0, "{}{}", j.stdout, j.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&j.stdout).unwrap();
+    let route = &doc["routes"][0];
+    assert_eq!(route["route"], "small-shard");
+    assert!(route["verdicts"]["checks"].as_array().unwrap().len() > 1);
+    assert!(route["plan"]["recommended_interval_km"].as_f64().is_some());
+    assert_eq!(doc["exit_code"], 0);
     // `plan` on the same store: nothing simulated, the same plan apart from timing.
     let r = run_in(
         d.path(),

@@ -150,6 +150,10 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
     }
     let mut code = super::EXIT_OK;
     let mut outcomes = Vec::new();
+    // `--format json`: one JSON document at the end (per route its summary, the checks as
+    // `check --format json` prints them, the plan's recommendation); the lines go to stderr.
+    let json = a.output.get() == super::output_format::OutputFormat::Json;
+    let mut routes_json = Vec::new();
     for (r, inputs) in plan.routes.iter().zip(&inputs) {
         let exp = route::expand::expand(inputs)?;
         let mut res = Vec::with_capacity(exp.ids.len());
@@ -181,7 +185,7 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
         let dir = out.join(&r.name);
         crate::report::write_all(&report, &dir)?;
         let worst = report.worst()?;
-        println!(
+        let line = format!(
             "{}: {} conditions merged; worst bearing {}: L10 = {:.3e} km ({:.1} years); wrote {}/report.json",
             r.name,
             exp.conditions.len(),
@@ -190,9 +194,28 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
             worst.l10_years,
             dir.display()
         );
+        let mut route_json = serde_json::json!({
+            "route": r.name,
+            "conditions": exp.conditions.len(),
+            "worst_bearing": worst.id,
+            "l10_km": worst.l10_km,
+            "l10_years": worst.l10_years,
+            "report": dir.display().to_string(),
+        });
+        if json {
+            eprintln!("{line}");
+        } else {
+            println!("{line}");
+        }
         if let Some(set) = &rules {
             let outcome = crate::rules::evaluate(set, &report)?;
-            print!("{}", crate::rules::render(&outcome, a.output.get().into()));
+            let rendered = crate::rules::render(&outcome, a.output.get().into());
+            if json {
+                route_json["verdicts"] = serde_json::from_str(&rendered)
+                    .map_err(|e| Error::Other(format!("rule table JSON: {e}")))?;
+            } else {
+                print!("{rendered}");
+            }
             code = code.max(outcome.exit_code());
             outcomes.push(outcome);
         }
@@ -217,19 +240,38 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
             let plan = super::plan::build_plan(
                 inputs, &sw, iv, set, &by_id, &stats, threads, start, None,
             )?;
-            super::plan::write_and_print(
-                &plan,
-                &stats,
-                &out.join(format!("{}-plan", r.name)),
-                start,
-                super::output_format::OutputFormat::Text,
-            )?;
+            let plan_dir = out.join(format!("{}-plan", r.name));
+            if json {
+                crate::plan::render::write_all(&plan, &plan_dir)?;
+                route_json["plan"] = serde_json::json!({
+                    "recommended_interval_km": plan.recommended_interval_km,
+                    "recommendation": plan.recommendation,
+                    "limiting_rules": plan.limiting_rules,
+                    "plan": plan_dir.join("plan.json").display().to_string(),
+                });
+            } else {
+                super::plan::write_and_print(
+                    &plan,
+                    &stats,
+                    &plan_dir,
+                    start,
+                    super::output_format::OutputFormat::Text,
+                )?;
+            }
             code = code.max(super::plan::exit_code(&plan));
         }
+        routes_json.push(route_json);
     }
     if let Some(p) = &junit {
         crate::report_io::write_atomic(p, crate::rules::junit_xml_routes(&outcomes).as_bytes())?;
-        println!("wrote {}", p.display());
+        if json {
+            eprintln!("wrote {}", p.display());
+        } else {
+            println!("wrote {}", p.display());
+        }
+    }
+    if json {
+        super::print_json(&serde_json::json!({ "routes": routes_json, "exit_code": code }))?;
     }
     Ok(code)
 }
