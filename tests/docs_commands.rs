@@ -300,3 +300,65 @@ fn the_convention_is_followed() {
         }
     }
 }
+
+/// GitHub's anchor of a heading: lower case, punctuation dropped, spaces as hyphens.
+fn slug(heading: &str) -> String {
+    heading
+        .trim()
+        .chars()
+        .filter_map(|c| match c {
+            ' ' => Some('-'),
+            '-' | '_' => Some(c),
+            c if c.is_alphanumeric() => Some(c.to_lowercase().next().unwrap_or(c)),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn relative_links_in_the_docs_point_at_existing_files_and_headings() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let (mut links, mut anchors) = (0, 0);
+    for doc in docs() {
+        let path = root.join(&doc);
+        let md = std::fs::read_to_string(&path).unwrap();
+        let mut rest = md.as_str();
+        while let Some(i) = rest.find("](") {
+            rest = &rest[i + 2..];
+            let Some(end) = rest.find(')') else { break };
+            let target = &rest[..end];
+            if target.contains("://") || target.starts_with('#') && target.len() == 1 {
+                continue;
+            }
+            let (file, anchor) = target.split_once('#').unwrap_or((target, ""));
+            let linked = if file.is_empty() {
+                path.clone()
+            } else {
+                path.parent().unwrap().join(file)
+            };
+            assert!(
+                linked.exists(),
+                "{doc}: link to {target}: no {}",
+                linked.display()
+            );
+            links += 1;
+            if !anchor.is_empty() {
+                anchors += 1;
+                let text = std::fs::read_to_string(&linked).unwrap();
+                let found = text
+                    .lines()
+                    .filter_map(|l| l.strip_prefix('#'))
+                    .map(|l| slug(l.trim_start_matches('#')))
+                    .any(|s| s == anchor);
+                assert!(
+                    found,
+                    "{doc}: link to {target}: no heading with that anchor"
+                );
+            }
+        }
+    }
+    assert!(
+        links >= 20 && anchors >= 5,
+        "{links} links, {anchors} anchors checked"
+    );
+}
