@@ -246,7 +246,10 @@ fn every_command_in_the_docs_runs() {
                 }
             }
         }
-        per_doc.push(format!("{doc}: {n} commands, {:.1} s", t.elapsed().as_secs_f64()));
+        per_doc.push(format!(
+            "{doc}: {n} commands, {:.1} s",
+            t.elapsed().as_secs_f64()
+        ));
     }
     eprintln!(
         "{ran} ran, {dry} as --dry-run, {parsed} parsed only, {:.1} s\n{}",
@@ -280,13 +283,15 @@ fn the_convention_is_followed() {
     // Placeholders belong in ```text synopses: a runnable line holding one would fail to run
     // or, worse, run something else.
     for doc in docs() {
-        let md = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(&doc))
-            .unwrap();
+        let md = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(&doc)).unwrap();
         for it in items(&doc, &md) {
             if let Item::Cmd(c) = it {
                 for a in &c.args {
                     assert!(
-                        !a.contains('<') && !a.starts_with('[') && !a.contains('…') && !a.contains('*'),
+                        !a.contains('<')
+                            && !a.starts_with('[')
+                            && !a.contains('…')
+                            && !a.contains('*'),
                         "{doc}: `{}`: placeholder {a} in a runnable ```sh line (use ```text)",
                         c.line
                     );
@@ -294,4 +299,66 @@ fn the_convention_is_followed() {
             }
         }
     }
+}
+
+/// GitHub's anchor of a heading: lower case, punctuation dropped, spaces as hyphens.
+fn slug(heading: &str) -> String {
+    heading
+        .trim()
+        .chars()
+        .filter_map(|c| match c {
+            ' ' => Some('-'),
+            '-' | '_' => Some(c),
+            c if c.is_alphanumeric() => Some(c.to_lowercase().next().unwrap_or(c)),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn relative_links_in_the_docs_point_at_existing_files_and_headings() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let (mut links, mut anchors) = (0, 0);
+    for doc in docs() {
+        let path = root.join(&doc);
+        let md = std::fs::read_to_string(&path).unwrap();
+        let mut rest = md.as_str();
+        while let Some(i) = rest.find("](") {
+            rest = &rest[i + 2..];
+            let Some(end) = rest.find(')') else { break };
+            let target = &rest[..end];
+            if target.contains("://") || target.starts_with('#') && target.len() == 1 {
+                continue;
+            }
+            let (file, anchor) = target.split_once('#').unwrap_or((target, ""));
+            let linked = if file.is_empty() {
+                path.clone()
+            } else {
+                path.parent().unwrap().join(file)
+            };
+            assert!(
+                linked.exists(),
+                "{doc}: link to {target}: no {}",
+                linked.display()
+            );
+            links += 1;
+            if !anchor.is_empty() {
+                anchors += 1;
+                let text = std::fs::read_to_string(&linked).unwrap();
+                let found = text
+                    .lines()
+                    .filter_map(|l| l.strip_prefix('#'))
+                    .map(|l| slug(l.trim_start_matches('#')))
+                    .any(|s| s == anchor);
+                assert!(
+                    found,
+                    "{doc}: link to {target}: no heading with that anchor"
+                );
+            }
+        }
+    }
+    assert!(
+        links >= 20 && anchors >= 5,
+        "{links} links, {anchors} anchors checked"
+    );
 }

@@ -158,7 +158,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
             &format!("Conditions of {name}"),
             &list,
             || {
-                let tick = |x: f64| crate::report::plot::fmt_tick(x);
+                let tick = super::output_format::human;
                 for c in &list.list {
                     let polygon: Vec<String> = c.polygon_mm.iter().map(|&x| tick(x)).collect();
                     println!(
@@ -216,7 +216,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         worst.l10_years,
         out.display()
     );
-    let healthy = !report.numerical_health.as_ref().is_some_and(|h| !h.healthy);
+    let healthy = report.numerical_health.as_ref().is_none_or(|h| h.healthy);
     if !healthy {
         if let Some(text) = report.numerical_health_summary() {
             eprintln!("warning: {text}");
@@ -226,7 +226,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
     match (&outcome, format) {
         (Some(_), OutputFormat::Json) => eprint!("{lines}"),
         (_, OutputFormat::Text) => print!("{lines}"),
-        (Some(_), OutputFormat::Markdown) => print!("{}\n", lines.replace('\n', "\n\n").trim_end()),
+        (Some(_), OutputFormat::Markdown) => println!("{}", lines.replace('\n', "\n\n").trim_end()),
         (None, f) => super::output_format::emit(
             f,
             &format!("Route assessment: {name}"),
