@@ -674,6 +674,22 @@ impl Dynamics for CoupledModel {
         &self.dampers
     }
 
+    /// One block per bogie window and rail: its vertical and lateral rail coordinates (coupled
+    /// to each other through the normal force in the creep law), touching the other rails only
+    /// through the wheelsets.
+    fn static_blocks(&self) -> Vec<Vec<usize>> {
+        let nv = self.track_v.dofs();
+        let nl = self.track_l.dofs();
+        let mut out = Vec::with_capacity(4);
+        for i in 0..2 {
+            for s in 0..2 {
+                let (v, l) = (self.v_off[i][s], self.l_off[i][s]);
+                out.push((v..v + nv).chain(l..l + nl).collect());
+            }
+        }
+        out
+    }
+
     fn dof_groups(&self) -> Vec<(String, Vec<usize>)> {
         let l = &self.layout;
         let boxes: Vec<usize> = l
