@@ -20,6 +20,11 @@ pub struct CheckArgs {
     /// Output format on stdout (markdown suits a CI job summary).
     #[arg(long, value_enum, default_value = "text")]
     pub format: Format,
+    /// Baseline report for rules that limit the change against it (`max_drop_pct_vs_baseline`,
+    /// `max_rise_pct_vs_baseline`); it must be comparable (same bearings, life method and model
+    /// revision, else exit 2).
+    #[arg(long)]
+    pub baseline: Option<PathBuf>,
 }
 
 pub fn run(a: CheckArgs) -> crate::Result<u8> {
@@ -32,6 +37,12 @@ pub fn run(a: CheckArgs) -> crate::Result<u8> {
              `axlelife run` to make it verifiable",
             a.report.display()
         );
+    }
+    if let Some(bp) = &a.baseline {
+        let base = rules::read_report(bp)?;
+        crate::report::diff::check_comparable(&base, bp, &report, &a.report)?;
+        let outcome = rules::evaluate_with_baseline(&set, &report, Some(&base))?;
+        return print_outcome(&outcome, a.format, a.junit.as_deref());
     }
     check_and_print(&set, &report, a.format, a.junit.as_deref())
 }

@@ -5,6 +5,7 @@ mod bearing;
 mod check;
 mod components;
 mod conditions;
+mod diff;
 mod exceedance;
 mod irregularity;
 pub(crate) mod life;
@@ -20,6 +21,7 @@ mod simulate;
 mod simulate_vehicle;
 mod spectra;
 mod track_receptance;
+mod wheel;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -80,6 +82,12 @@ pub enum Command {
     /// Check that a store holds every condition of a conditions file (exit 2 naming the missing
     /// ones) and write each route's report as `run` does.
     Merge(merge::MergeArgs),
+    /// Order spectrum (dB re 1 µm per order) of measured wheel out-of-roundness, per wheel and
+    /// measuring track, with an SVG plot (`--plot`).
+    Wheel(wheel::WheelArgs),
+    /// Compare two route reports per bearing and row (exit 1 when an L10 drops by more than
+    /// `--max-l10-drop-pct`, 2 when they are not comparable).
+    Diff(diff::DiffArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to stdout.
     Completions(CompletionsArgs),
     /// Print the man page (roff) to stdout, e.g. `axlelife man > axlelife.1`.
@@ -157,6 +165,8 @@ pub fn main() -> ExitCode {
         Command::Conditions(a) => conditions::run(a),
         Command::RunConditions(a) => run_conditions::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Wheel(a) => wheel::run(a),
+        Command::Diff(a) => diff::run(a),
         Command::Completions(a) => {
             use clap::CommandFactory;
             let mut cmd = Cli::command();

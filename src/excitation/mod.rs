@@ -14,6 +14,7 @@
 
 pub mod defects;
 pub mod measured;
+pub mod measured_wheel;
 pub mod polygon;
 pub mod profile;
 pub mod roughness;

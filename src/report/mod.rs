@@ -12,6 +12,7 @@
 pub mod model;
 
 pub use model::*;
+pub mod diff;
 pub mod fixture;
 pub mod html;
 pub mod markdown;

@@ -1,6 +1,6 @@
 //! Rules against a report: metric lookup, scope expansion, verdicts.
 
-use super::spec::{Comparator, Metric, Per, Rule, RuleSet, Scope, Severity};
+use super::spec::{BaselineLimit, Comparator, Metric, Per, Rule, RuleSet, Scope, Severity};
 use crate::error::{Error, InputError};
 use crate::report::{BearingReport, ExceedancePoint, Report, RowReport};
 use serde::Serialize;
@@ -107,10 +107,22 @@ impl Outcome {
 /// Evaluate every rule. Problems that make a rule impossible to evaluate (a `min` exceedance rule
 /// above the exceedance table, a bearing the report does not have) are input errors, all reported at once.
 pub fn evaluate(rules: &RuleSet, report: &Report) -> Result<Outcome, Error> {
+    evaluate_with_baseline(rules, report, None)
+}
+
+/// [`evaluate`] with a baseline report for the rules that limit the change against one
+/// (`max_drop_pct_vs_baseline`, `max_rise_pct_vs_baseline`); such a rule without a baseline is
+/// an error. The caller checks that the two reports are comparable
+/// ([`crate::report::diff::check_comparable`]).
+pub fn evaluate_with_baseline(
+    rules: &RuleSet,
+    report: &Report,
+    baseline: Option<&Report>,
+) -> Result<Outcome, Error> {
     let mut checks = Vec::new();
     let mut errors = Vec::new();
     for rule in &rules.rules {
-        match evaluate_rule(rule, report) {
+        match evaluate_rule(rule, report, baseline) {
             Ok(mut c) => checks.append(&mut c),
             Err(msg) => {
                 let mut e =
@@ -133,7 +145,78 @@ pub fn evaluate(rules: &RuleSet, report: &Report) -> Result<Outcome, Error> {
     })
 }
 
-fn evaluate_rule(rule: &Rule, report: &Report) -> Result<Vec<Check>, String> {
+fn evaluate_rule(
+    rule: &Rule,
+    report: &Report,
+    baseline: Option<&Report>,
+) -> Result<Vec<Check>, String> {
+    let values = target_values(rule, report)?;
+    let values = match (rule.baseline, baseline) {
+        (None, _) => values,
+        (Some(_), None) => {
+            return Err(format!(
+                "`{}` compares with a baseline report: give `check --baseline BASE/report.json`",
+                rule.baseline.map_or("", |b| b.field())
+            ))
+        }
+        (Some(kind), Some(base)) => {
+            let base_values = target_values(rule, base)
+                .map_err(|e| format!("in the baseline report: {e}"))?;
+            let mut out = Vec::with_capacity(values.len());
+            for (i, (target, v)) in values.into_iter().enumerate() {
+                // Route scope: one target each, named after each report's route.
+                let b = if rule.scope == Scope::Route {
+                    base_values.get(i).map(|x| x.1)
+                } else {
+                    base_values.iter().find(|x| x.0 == target).map(|x| x.1)
+                };
+                let Some(b) = b else {
+                    return Err(format!("the baseline report has no `{target}`"));
+                };
+                if b == 0.0 {
+                    return Err(format!(
+                        "{} of {target} is 0 in the baseline: no relative change",
+                        rule.metric
+                    ));
+                }
+                let change = (v - b) / b.abs() * 100.0;
+                out.push((
+                    target,
+                    match kind {
+                        BaselineLimit::Drop => -change,
+                        BaselineLimit::Rise => change,
+                    },
+                ));
+            }
+            out
+        }
+    };
+    let values = match rule.scope {
+        Scope::WorstBearing | Scope::WorstRow => {
+            // Strict comparison keeps the first of equal values (deterministic).
+            let mut worst = values[0].clone();
+            for (t, v) in &values[1..] {
+                let worse = match rule.comparator {
+                    Comparator::Min => *v < worst.1,
+                    Comparator::Max => *v > worst.1,
+                };
+                if worse {
+                    worst = (t.clone(), *v);
+                }
+            }
+            vec![worst]
+        }
+        _ => values,
+    };
+    Ok(values
+        .into_iter()
+        .map(|(target, value)| judge(rule, target, value))
+        .collect())
+}
+
+/// (target label, value) for every target of the rule's scope, in report order (before a
+/// `worst_*` scope picks one).
+fn target_values(rule: &Rule, report: &Report) -> Result<Vec<(String, f64)>, String> {
     if report.bearings.is_empty() {
         return Err("the report has no bearings".into());
     }
@@ -203,27 +286,7 @@ fn evaluate_rule(rule: &Rule, report: &Report) -> Result<Vec<Check>, String> {
             rule.metric
         ));
     }
-    let values = match rule.scope {
-        Scope::WorstBearing | Scope::WorstRow => {
-            // Strict comparison keeps the first of equal values (deterministic).
-            let mut worst = values[0].clone();
-            for (t, v) in &values[1..] {
-                let worse = match rule.comparator {
-                    Comparator::Min => *v < worst.1,
-                    Comparator::Max => *v > worst.1,
-                };
-                if worse {
-                    worst = (t.clone(), *v);
-                }
-            }
-            vec![worst]
-        }
-        _ => values,
-    };
-    Ok(values
-        .into_iter()
-        .map(|(target, value)| judge(rule, target, value))
-        .collect())
+    Ok(values)
 }
 
 fn judge(rule: &Rule, target: String, value: f64) -> Check {
@@ -240,8 +303,14 @@ fn judge(rule: &Rule, target: String, value: f64) -> Check {
     Check {
         rule_id: rule.id.clone(),
         description: rule.description.clone(),
-        metric: rule.metric.to_string(),
-        unit: rule.metric.name().unit(),
+        metric: match rule.baseline {
+            None => rule.metric.to_string(),
+            Some(b) => format!("{} {}", rule.metric, b.label()),
+        },
+        unit: match rule.baseline {
+            None => rule.metric.name().unit(),
+            Some(_) => "%",
+        },
         severity: rule.severity,
         scope: rule.scope.to_string(),
         target,

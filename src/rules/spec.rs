@@ -78,6 +78,15 @@ pub struct RuleSpec {
     /// Upper limit: the value must be ≤ max.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max: Option<f64>,
+    /// Change against a baseline report (`check --baseline BASE/report.json`): the value may
+    /// fall at most this many per cent below the baseline's, target by target (for lives and
+    /// S0, where a drop is a loss). Instead of `min`/`max`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_drop_pct_vs_baseline: Option<f64>,
+    /// Change against a baseline report: the value may rise at most this many per cent above the
+    /// baseline's (for loads, stresses and damage). Instead of `min`/`max`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_rise_pct_vs_baseline: Option<f64>,
     /// `error` fails the check (exit 1); `warning` is shown only. Default `error`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub severity: Option<Severity>,
@@ -388,22 +397,41 @@ impl RuleSpec {
                  \"guideline (not from a standard): …\")",
             );
         }
-        match (self.min, self.max) {
-            (None, None) => v.fail(
+        let limits: Vec<(&str, f64)> = [
+            ("min", self.min),
+            ("max", self.max),
+            ("max_drop_pct_vs_baseline", self.max_drop_pct_vs_baseline),
+            ("max_rise_pct_vs_baseline", self.max_rise_pct_vs_baseline),
+        ]
+        .into_iter()
+        .filter_map(|(n, x)| x.map(|x| (n, x)))
+        .collect();
+        match limits.as_slice() {
+            [] => v.fail(
                 "",
                 &self.id,
-                "needs a limit: `min` (value must be ≥) or `max` (value must be ≤)",
+                "needs a limit: `min` (value must be ≥), `max` (value must be ≤), or a change                  against a baseline report: `max_drop_pct_vs_baseline` / `max_rise_pct_vs_baseline`",
             ),
-            (Some(_), Some(_)) => v.fail(
+            [("min", _), ("max", _)] => v.fail(
                 "max",
                 &self.id,
                 "give either `min` or `max`, not both (write two rules for a band)",
             ),
-            (Some(x), None) => {
-                v.finite("min", x);
+            [_, (second, _), ..] => v.fail(
+                second,
+                &self.id,
+                format!(
+                    "give one limit per rule, not {} (write two rules)",
+                    limits.iter().map(|l| l.0).collect::<Vec<_>>().join(" and ")
+                ),
+            ),
+            [(name, x)] if name.ends_with("_vs_baseline") => {
+                if v.finite(name, *x) && !(0.0..=1000.0).contains(x) {
+                    v.fail(name, x, "must be a percentage in [0, 1000]");
+                }
             }
-            (None, Some(x)) => {
-                v.finite("max", x);
+            [(name, x)] => {
+                v.finite(name, *x);
             }
         }
         match self.scope.as_ref().or(d.scope.as_ref()) {
@@ -481,6 +509,33 @@ impl RuleSpec {
             if self.per.is_some() {
                 v.fail("per", m, "only `exceedance_cycles` takes it");
             }
+        }
+    }
+}
+
+/// A limit on the change against a baseline report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BaselineLimit {
+    /// `max_drop_pct_vs_baseline`: value = (base − new)/|base| · 100.
+    Drop,
+    /// `max_rise_pct_vs_baseline`: value = (new − base)/|base| · 100.
+    Rise,
+}
+
+impl BaselineLimit {
+    /// The rule-file field.
+    pub fn field(self) -> &'static str {
+        match self {
+            BaselineLimit::Drop => "max_drop_pct_vs_baseline",
+            BaselineLimit::Rise => "max_rise_pct_vs_baseline",
+        }
+    }
+    /// How the checked value is named in tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            BaselineLimit::Drop => "drop vs baseline",
+            BaselineLimit::Rise => "rise vs baseline",
         }
     }
 }
@@ -578,6 +633,9 @@ pub struct Rule {
     pub source: String,
     /// Line and column of the rule in its file (for evaluation errors).
     pub location: Option<(usize, usize)>,
+    /// The limit is on the change against a baseline report (`comparator` is then `Max` and
+    /// `limit` the percentage).
+    pub baseline: Option<BaselineLimit>,
 }
 
 /// A validated rule file, ready to evaluate.
@@ -637,9 +695,20 @@ fn resolve(file: &RuleFile, origin: PathBuf, text: &str) -> RuleSet {
                 MetricName::WheelUnloadingRatio => Metric::WheelUnloadingRatio,
             };
             let scope = r.scope.as_ref().or(d.scope.as_ref()).expect("validated");
-            let (comparator, limit) = match (r.min, r.max) {
-                (Some(x), _) => (Comparator::Min, x),
-                (None, x) => (Comparator::Max, x.expect("validated")),
+            let (comparator, limit, baseline) = match (
+                r.min,
+                r.max,
+                r.max_drop_pct_vs_baseline,
+                r.max_rise_pct_vs_baseline,
+            ) {
+                (Some(x), ..) => (Comparator::Min, x, None),
+                (None, Some(x), ..) => (Comparator::Max, x, None),
+                (None, None, Some(x), _) => (Comparator::Max, x, Some(BaselineLimit::Drop)),
+                (None, None, None, x) => (
+                    Comparator::Max,
+                    x.expect("validated"),
+                    Some(BaselineLimit::Rise),
+                ),
             };
             Rule {
                 id: r.id.clone(),
@@ -651,6 +720,7 @@ fn resolve(file: &RuleFile, origin: PathBuf, text: &str) -> RuleSet {
                 severity: r.severity.or(d.severity).unwrap_or(Severity::Error),
                 source: r.source.clone(),
                 location: locator.locate(&format!("rules[{i}]")),
+                baseline,
             }
         })
         .collect();
