@@ -122,6 +122,7 @@ pub fn route_yaml(data: &[u8]) {
         segment_files,
         input_digest: "0".repeat(64),
         content_digest: "0".repeat(64),
+        measured_wheels: None,
     };
     let _ = crate::route::expand::expand(&inputs);
 }

@@ -48,7 +48,15 @@ fn s(p: &Path) -> &str {
 
 #[test]
 fn a_report_against_itself_changes_nothing() {
-    let r = axlelife(&["diff", REFERENCE, REFERENCE, "--max-l10-drop-pct", "0", "--format", "json"]);
+    let r = axlelife(&[
+        "diff",
+        REFERENCE,
+        REFERENCE,
+        "--max-l10-drop-pct",
+        "0",
+        "--format",
+        "json",
+    ]);
     let v = r.json();
     assert_eq!(v["kind"], "axlelife-report-diff");
     assert_eq!(v["comparable"], true);
@@ -59,12 +67,13 @@ fn a_report_against_itself_changes_nothing() {
         // 11 bearing figures, 3 per row, every change 0.
         assert_eq!(b["figures"].as_array().unwrap().len(), 11);
         assert_eq!(b["rows"].as_array().unwrap().len(), 2);
-        for f in b["figures"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .chain(b["rows"].as_array().unwrap().iter().flat_map(|r| r["figures"].as_array().unwrap()))
-        {
+        for f in b["figures"].as_array().unwrap().iter().chain(
+            b["rows"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .flat_map(|r| r["figures"].as_array().unwrap()),
+        ) {
             assert_eq!(f["change"], 0.0, "{f}");
         }
     }
@@ -80,7 +89,12 @@ fn a_report_against_itself_changes_nothing() {
     assert!(t.stdout.contains("axlebox2_right.row1"), "{}", t.stdout);
     assert!(t.stdout.contains("no threshold given"), "{}", t.stdout);
     let m = axlelife(&["diff", REFERENCE, REFERENCE, "--format", "markdown"]);
-    assert!(m.stdout.contains("| target | figure | base | new | change |"), "{}", m.stdout);
+    assert!(
+        m.stdout
+            .contains("| target | figure | base | new | change |"),
+        "{}",
+        m.stdout
+    );
     // Deterministic.
     assert_eq!(t.stdout, axlelife(&["diff", REFERENCE, REFERENCE]).stdout);
 }
@@ -128,13 +142,24 @@ fn a_life_drop_beyond_the_threshold_exits_1_and_fails_in_junit() {
     let xml = std::fs::read_to_string(&junit).unwrap();
     assert_eq!(xml.matches("<testcase ").count(), 24);
     assert_eq!(xml.matches("<failure ").count(), 3);
-    assert!(xml.contains("name=\"l10_km drop @ axlebox3_left\""), "{xml}");
+    assert!(
+        xml.contains("name=\"l10_km drop @ axlebox3_left\""),
+        "{xml}"
+    );
     // Within a 10 % threshold: passes; text says so.
     let ok = axlelife(&["diff", REFERENCE, s(&new), "--max-l10-drop-pct", "10"]);
     assert_eq!(ok.code, 0, "{}", ok.stdout);
-    assert!(ok.stdout.contains("passed: no l10_km drops more than 10 %"), "{}", ok.stdout);
+    assert!(
+        ok.stdout.contains("passed: no l10_km drops more than 10 %"),
+        "{}",
+        ok.stdout
+    );
     let failed = axlelife(&["diff", REFERENCE, s(&new), "--max-l10-drop-pct", "5"]);
-    assert!(failed.stdout.contains("FAILED: 3 l10_km figure(s)"), "{}", failed.stdout);
+    assert!(
+        failed.stdout.contains("FAILED: 3 l10_km figure(s)"),
+        "{}",
+        failed.stdout
+    );
     // A rise is never a failure.
     let better = write_report(dir, "better.json", &with_lives_scaled("axlebox1_left", 1.5));
     assert_eq!(
@@ -162,15 +187,19 @@ fn reports_that_are_not_comparable_exit_2_saying_why() {
     for (p, want) in [
         (&rev, "different simulation-model revision: base 4, new 5"),
         (&method, "different life method"),
-        (&bearing, "different bearings: base bearing `tbu-130x240x160`, new bearing `my-bearing.yaml`"),
+        (
+            &bearing,
+            "different bearings: base bearing `tbu-130x240x160`, new bearing `my-bearing.yaml`",
+        ),
     ] {
         axlelife(&["diff", REFERENCE, s(p), "--max-l10-drop-pct", "5"])
             .bad_input(&["not comparable", want]);
     }
     // An edited report (digest no longer matches) is refused as by `check`.
-    let text = std::fs::read_to_string(REFERENCE)
-        .unwrap()
-        .replacen("\"l10_km\": ", "\"l10_km\": 1", 1);
+    let text =
+        std::fs::read_to_string(REFERENCE)
+            .unwrap()
+            .replacen("\"l10_km\": ", "\"l10_km\": 1", 1);
     let edited = write_file(dir, "edited.json", &text);
     axlelife(&["diff", REFERENCE, s(&edited)]).bad_input(&["content_digest"]);
 }
@@ -187,7 +216,14 @@ fn check_baseline_rules() {
     let new = write_report(dir, "new.json", &with_lives_scaled("axlebox3_left", 0.92));
     // Against itself: passes.
     let same = axlelife(&[
-        "check", "--rules", s(&rules), REFERENCE, "--baseline", REFERENCE, "--format", "json",
+        "check",
+        "--rules",
+        s(&rules),
+        REFERENCE,
+        "--baseline",
+        REFERENCE,
+        "--format",
+        "json",
     ]);
     assert_eq!(same.code, 0, "{}\n{}", same.stdout, same.stderr);
     let v: Value = serde_json::from_str(&same.stdout).unwrap();
@@ -199,7 +235,16 @@ fn check_baseline_rules() {
     // The 8 % drop fails (exit 1) on axlebox3_left only, with JUnit.
     let junit = dir.join("r.xml");
     let bad = axlelife(&[
-        "check", "--rules", s(&rules), s(&new), "--baseline", REFERENCE, "--format", "json", "--junit", s(&junit),
+        "check",
+        "--rules",
+        s(&rules),
+        s(&new),
+        "--baseline",
+        REFERENCE,
+        "--format",
+        "json",
+        "--junit",
+        s(&junit),
     ]);
     assert_eq!(bad.code, 1, "{}", bad.stderr);
     let v: Value = serde_json::from_str(&bad.stdout).unwrap();
@@ -213,32 +258,73 @@ fn check_baseline_rules() {
     assert_eq!(failed[0]["target"], "axlebox3_left");
     assert!((failed[0]["value"].as_f64().unwrap() - 8.0).abs() < 1e-9);
     assert_eq!(failed[0]["limit"], 5.0);
-    assert!(std::fs::read_to_string(&junit).unwrap().contains("<failure "));
-    let text = axlelife(&["check", "--rules", s(&rules), s(&new), "--baseline", REFERENCE]);
+    assert!(std::fs::read_to_string(&junit)
+        .unwrap()
+        .contains("<failure "));
+    let text = axlelife(&[
+        "check",
+        "--rules",
+        s(&rules),
+        s(&new),
+        "--baseline",
+        REFERENCE,
+    ]);
     assert_eq!(text.code, 1);
-    assert!(text.stdout.contains("l10_km drop vs baseline"), "{}", text.stdout);
+    assert!(
+        text.stdout.contains("l10_km drop vs baseline"),
+        "{}",
+        text.stdout
+    );
     // Without --baseline: exit 2 saying what is missing.
-    axlelife(&["check", "--rules", s(&rules), REFERENCE])
-        .bad_input(&["baseline.yaml:", "l10-no-regression", "--baseline"]);
+    axlelife(&["check", "--rules", s(&rules), REFERENCE]).bad_input(&[
+        "baseline.yaml:",
+        "l10-no-regression",
+        "--baseline",
+    ]);
     // Not comparable baseline: exit 2.
     let mut rev = reference();
     rev.tool.model_revision = 3;
     let rev = write_report(dir, "rev.json", &rev);
-    axlelife(&["check", "--rules", s(&rules), REFERENCE, "--baseline", s(&rev)])
-        .bad_input(&["not comparable", "model revision"]);
+    axlelife(&[
+        "check",
+        "--rules",
+        s(&rules),
+        REFERENCE,
+        "--baseline",
+        s(&rev),
+    ])
+    .bad_input(&["not comparable", "model revision"]);
     // Bad rule files: two limits, or a negative percentage.
     let two = write_file(
         dir,
         "two.yaml",
         "version: 1\nrules:\n  - id: a\n    description: d\n    metric: l10_km\n    scope: each_bearing\n    min: 1\n    max_drop_pct_vs_baseline: 5\n    source: s\n",
     );
-    axlelife(&["check", "--rules", s(&two), REFERENCE, "--baseline", REFERENCE])
-        .bad_input(&["two.yaml:", "max_drop_pct_vs_baseline", "one limit per rule"]);
+    axlelife(&[
+        "check",
+        "--rules",
+        s(&two),
+        REFERENCE,
+        "--baseline",
+        REFERENCE,
+    ])
+    .bad_input(&[
+        "two.yaml:",
+        "max_drop_pct_vs_baseline",
+        "one limit per rule",
+    ]);
     let neg = write_file(
         dir,
         "neg.yaml",
         "version: 1\nrules:\n  - id: a\n    description: d\n    metric: l10_km\n    scope: each_bearing\n    max_drop_pct_vs_baseline: -5\n    source: s\n",
     );
-    axlelife(&["check", "--rules", s(&neg), REFERENCE, "--baseline", REFERENCE])
-        .bad_input(&["neg.yaml:", "max_drop_pct_vs_baseline", "[0, 1000]"]);
+    axlelife(&[
+        "check",
+        "--rules",
+        s(&neg),
+        REFERENCE,
+        "--baseline",
+        REFERENCE,
+    ])
+    .bad_input(&["neg.yaml:", "max_drop_pct_vs_baseline", "[0, 1000]"]);
 }

@@ -39,6 +39,12 @@ pub struct PlanArgs {
     /// Print the sweep (intervals, distinct conditions) and stop (no simulation).
     #[arg(long)]
     pub dry_run: bool,
+    /// Start from measured wheels (CSV, docs/measured-wheels-and-baselines.md) instead of
+    /// freshly reprofiled ones: the growth law is added on top of the measured amplitudes, each
+    /// interval is the km from the measurement, and the recommendation says how many km until
+    /// reprofiling is due.
+    #[arg(long)]
+    pub from_measured: Option<PathBuf>,
 }
 
 /// How the cycle average is integrated (plan.json `quadrature`).
@@ -54,7 +60,10 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
     let threads = threads_or_cores(a.exec.threads)?;
     let rules = crate::rules::load(&a.rules)?;
     let intervals = sweep::parse_intervals(&a.intervals_km, "--intervals-km")?;
-    let inputs = route::load(&a.route)?;
+    let mut inputs = route::load(&a.route)?;
+    if let Some(p) = &a.from_measured {
+        inputs = route::with_measured_wheels(&inputs, p)?;
+    }
     let sw = sweep::expand_sweep(&inputs, &intervals)?;
     let name = inputs.route.value.name.clone();
     if a.dry_run {
@@ -203,6 +212,14 @@ pub(crate) fn build_plan(
         intervals: rows,
         conditions: sw.conditions.len(),
         seeds: seeds.into_iter().collect(),
+        from_measured: inputs.measured_wheels.as_ref().map(|m| plan::FromMeasured {
+            file: m.path.display().to_string(),
+            sha256: m.sha256.clone(),
+            km_since_reprofiling: m.km_since_reprofiling,
+            meaning: "each interval is the km from the measurement until reprofiling; the \
+                          polygon grows from the measured amplitudes by the route's growth law"
+                .into(),
+        }),
         timing: crate::report::Timing {
             wall_time_s: start.elapsed().as_secs_f64(),
             conditions_simulated: stats.simulated,
@@ -250,6 +267,18 @@ pub(crate) fn write_and_print(
     match plan.recommended_interval_km {
         Some(_) => println!("recommended interval: {}", plan.recommendation),
         None => println!("no recommendation: {}", plan.recommendation),
+    }
+    if let Some(m) = &plan.from_measured {
+        match plan.recommended_interval_km {
+            Some(km) => println!(
+                "from the measured wheels {} ({} km since reprofiling): reprofiling due in {km:.0} km",
+                m.file, m.km_since_reprofiling
+            ),
+            None => println!(
+                "from the measured wheels {}: even the shortest interval fails: reprofile now",
+                m.file
+            ),
+        }
     }
     println!(
         "wrote {}/plan.json, plan.md, plan.html, plan.csv, plan.parquet",

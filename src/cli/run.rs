@@ -100,8 +100,23 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
                 .iter()
                 .map(|h| crate::report::plot::fmt_tick(significant(h.amplitude_mm, 6)))
                 .collect();
+            let measured = if c.wheel_harmonics.is_empty() {
+                String::new()
+            } else {
+                let largest = c
+                    .wheel_harmonics
+                    .iter()
+                    .flat_map(|w| w.harmonics.iter())
+                    .map(|h| h.amplitude_mm)
+                    .fold(0.0, f64::max);
+                format!(
+                    " measured wheels ({} wheels, largest order {} mm)",
+                    c.wheel_harmonics.len(),
+                    crate::report::plot::fmt_tick(significant(largest, 6))
+                )
+            };
             println!(
-                "{id} {} km/h payload {} kg polygon [{}] mm seed {}",
+                "{id} {} km/h payload {} kg polygon [{}] mm{measured} seed {}",
                 crate::report::plot::fmt_tick(significant(c.speed_kmh, 6)),
                 crate::report::plot::fmt_tick(significant(c.payload_kg, 6)),
                 polygon.join(", "),

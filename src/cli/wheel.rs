@@ -226,7 +226,7 @@ fn text(r: &WheelSpectrumReport) -> String {
             mw::PositionUnit::AngleDeg => "in degrees",
             mw::PositionUnit::ArcMm => "in mm of arc",
         },
-        r.deviation_unit,
+        r.deviation_unit.replace("um", "µm"),
         r.wheel_diameter_mm
             .map(|d| format!(", wheel diameter {d} mm"))
             .unwrap_or_default()
@@ -362,10 +362,12 @@ pub fn run(a: WheelArgs) -> crate::Result<u8> {
     if let Some(d) = a.wheel_diameter_mm {
         let (lo, hi) = mw::DIAMETER_RANGE_MM;
         if !(d.is_finite() && (lo..=hi).contains(&d)) {
-            return Err(crate::InputError::new(format!("must be in [{lo}, {hi}] mm"))
-                .field("--wheel-diameter-mm")
-                .value(d)
-                .into());
+            return Err(
+                crate::InputError::new(format!("must be in [{lo}, {hi}] mm"))
+                    .field("--wheel-diameter-mm")
+                    .value(d)
+                    .into(),
+            );
         }
     }
     if let Some(k) = a.max_order {

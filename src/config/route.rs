@@ -118,6 +118,13 @@ pub struct WheelsSpec {
     /// Wheel flats present on the route (optional).
     #[serde(default)]
     pub flats: Vec<FlatOnWheelSpec>,
+    /// Measured wheel out-of-roundness CSV (relative to this file; format in
+    /// docs/measured-wheels-and-baselines.md) of all eight wheels. `run` then uses the measured
+    /// wheels, each with its own harmonics, as the current state instead of the growth law
+    /// (one polygon state); a reprofiling sweep (`plan`) starts from them and adds the growth
+    /// law's increase from `@km_since_reprofiling` on top of the measured amplitudes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measured_file: Option<String>,
 }
 
 fn default_grid_km() -> f64 {

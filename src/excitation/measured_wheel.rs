@@ -473,7 +473,11 @@ pub fn parse(
                             Some(x) if (lo..=hi).contains(&x) => file_diameter = Some(x),
                             _ => {
                                 return Err(ctx
-                                    .err(line_no, col, format!("must be a number in [{lo}, {hi}] mm"))
+                                    .err(
+                                        line_no,
+                                        col,
+                                        format!("must be a number in [{lo}, {hi}] mm"),
+                                    )
                                     .field("@wheel_diameter_mm")
                                     .value(value)
                                     .into())
@@ -490,18 +494,16 @@ pub fn parse(
                                 .into())
                         }
                     },
-                    _ => {
-                        return Err(ctx
-                            .err(
-                                line_no,
-                                col,
-                                "unknown directive; known: @wheel_diameter_mm, @km_since_reprofiling \
+                    _ => return Err(ctx
+                        .err(
+                            line_no,
+                            col,
+                            "unknown directive; known: @wheel_diameter_mm, @km_since_reprofiling \
                                  (a plain comment has no `@` after the `#`)",
-                            )
-                            .field("directive")
-                            .value(key)
-                            .into())
-                    }
+                        )
+                        .field("directive")
+                        .value(key)
+                        .into()),
                 }
             }
             continue;
@@ -671,7 +673,12 @@ pub fn parse(
             }
         }
     };
-    let deviation = |line: usize, col: usize, name: &str, v: f64, to_mm: f64| -> Result<f64, Error> {
+    let deviation = |line: usize,
+                     col: usize,
+                     name: &str,
+                     v: f64,
+                     to_mm: f64|
+     -> Result<f64, Error> {
         let mm = v * to_mm;
         if mm.abs() > MAX_DEVIATION_MM {
             let hint = if to_mm == 1.0 && mm.abs() <= MAX_DEVIATION_MM * 1000.0 {
@@ -777,17 +784,23 @@ pub fn parse(
             let theta = angle_of(*line, p)?;
             let d = number(*line, dev_col, &names[dev_col], &c[dev_col])?;
             let d = deviation(*line, dev_col, &names[dev_col], d, to_mm)?;
-            let g = match groups
-                .iter()
-                .position(|g| g.0 == pos && g.1 == track)
-            {
+            let g = match groups.iter().position(|g| g.0 == pos && g.1 == track) {
                 Some(g) => g,
                 None => {
                     groups.push((pos, track, *line, Vec::new()));
                     groups.len() - 1
                 }
             };
-            push_sample(&ctx, &mut groups[g], *line, pos_col, &names[pos_col], p, theta, d)?;
+            push_sample(
+                &ctx,
+                &mut groups[g],
+                *line,
+                pos_col,
+                &names[pos_col],
+                p,
+                theta,
+                d,
+            )?;
         }
     } else {
         // Wide: every other column is a wheel.
@@ -852,7 +865,16 @@ pub fn parse(
                 if groups[g].2 == 0 {
                     groups[g].2 = *line;
                 }
-                push_sample(&ctx, &mut groups[g], *line, pos_col, &names[pos_col], p, theta, d)?;
+                push_sample(
+                    &ctx,
+                    &mut groups[g],
+                    *line,
+                    pos_col,
+                    &names[pos_col],
+                    p,
+                    theta,
+                    d,
+                )?;
             }
         }
     }
@@ -1069,7 +1091,8 @@ mod tests {
     #[test]
     fn wide_and_long_layouts_agree() {
         let n = 72;
-        let mut long = String::from("# test\n# @wheel_diameter_mm: 920\nwheel,angle_deg,deviation_um\n");
+        let mut long =
+            String::from("# test\n# @wheel_diameter_mm: 920\nwheel,angle_deg,deviation_um\n");
         let mut wide = String::from("angle_deg,wheel2_right_mm\n");
         for k in 0..=n {
             let deg = 360.0 * k as f64 / n as f64;

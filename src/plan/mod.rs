@@ -60,8 +60,27 @@ pub struct Plan {
     pub conditions: usize,
     /// Every seed used, ascending.
     pub seeds: Vec<u64>,
+    /// The sweep starts from measured wheels (`plan --from-measured`, or the route's
+    /// `wheels.measured_file`): each interval is then the km from the measurement until
+    /// reprofiling, and the recommendation is when reprofiling is due. Absent: the usual sweep
+    /// from freshly reprofiled wheels.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from_measured: Option<FromMeasured>,
     /// Run-dependent fields, not covered by byte identity.
     pub timing: crate::report::Timing,
+}
+
+/// Measured start state of a plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FromMeasured {
+    /// The measured wheel file as given.
+    pub file: String,
+    pub sha256: String,
+    /// The wheels' mileage since reprofiling when measured; the growth law continues from it.
+    pub km_since_reprofiling: f64,
+    /// What the intervals mean.
+    pub meaning: String,
 }
 
 /// One reprofiling interval.
@@ -111,7 +130,8 @@ pub struct PolygonState {
     pub mileage_km: f64,
     /// Weight in the cycle average (the weights of an interval sum to 1).
     pub weight: f64,
-    /// Amplitude of each polygon harmonic at this mileage, mm (the route's order).
+    /// Amplitude of each polygon harmonic at this mileage, mm (the route's order); with
+    /// measured wheels one value, the largest amplitude of any order on any wheel.
     pub amplitudes_mm: Vec<f64>,
 }
 
@@ -267,7 +287,11 @@ pub fn interval_result(
             .map(|n| PolygonState {
                 mileage_km: n.mileage_km,
                 weight: n.weight,
-                amplitudes_mm: n.harmonics.iter().map(|h| h.amplitude_mm).collect(),
+                amplitudes_mm: if n.wheels.is_empty() {
+                    n.harmonics.iter().map(|h| h.amplitude_mm).collect()
+                } else {
+                    vec![n.amplitude_mm()]
+                },
             })
             .collect(),
         conditions: report.conditions.len(),

@@ -24,9 +24,22 @@ fn margin(m: Option<f64>) -> String {
 
 /// The headline sentence.
 fn headline(p: &Plan) -> String {
-    match p.recommended_interval_km {
+    let h = match p.recommended_interval_km {
         Some(_) => format!("Recommended reprofiling interval: **{}**", p.recommendation),
         None => format!("**No interval passes.** {}", p.recommendation),
+    };
+    match &p.from_measured {
+        None => h,
+        Some(m) => format!(
+            "{h}\n\nFrom the measured wheels `{}` ({} km after their last reprofiling): {} {}",
+            m.file,
+            m.km_since_reprofiling,
+            m.meaning,
+            match p.recommended_interval_km {
+                Some(km) => format!("Reprofiling is due in **{km:.0} km**."),
+                None => "Even the shortest interval of the sweep fails: reprofile now.".into(),
+            }
+        ),
     }
 }
 

@@ -171,10 +171,20 @@ fn bearing_figures(a: &BearingReport, b: &BearingReport) -> Vec<FigureChange> {
         FigureChange::new("l10_years", "years", a.l10_years, b.l10_years),
         FigureChange::new("lnm_km", "km", a.lnm_km, b.lnm_km),
         FigureChange::new("l10_iso281_km", "km", a.l10_iso281_km, b.l10_iso281_km),
-        FigureChange::new("l10_rainflow_km", "km", a.l10_rainflow_km, b.l10_rainflow_km),
+        FigureChange::new(
+            "l10_rainflow_km",
+            "km",
+            a.l10_rainflow_km,
+            b.l10_rainflow_km,
+        ),
         FigureChange::new("a_iso", "", a.a_iso, b.a_iso),
         FigureChange::new("p_eq_n", "N", a.p_eq_n, b.p_eq_n),
-        FigureChange::new("static_safety_s0", "", a.static_safety_s0, b.static_safety_s0),
+        FigureChange::new(
+            "static_safety_s0",
+            "",
+            a.static_safety_s0,
+            b.static_safety_s0,
+        ),
         FigureChange::new(
             "peak_outer_contact_load_n",
             "N",
@@ -260,7 +270,10 @@ pub fn diff(
         let mut rows = Vec::new();
         for ra in &a.rows {
             let Some(rb) = b.rows.iter().find(|r| r.row == ra.row) else {
-                notes.push(format!("{} row {} is only in the base report", a.id, ra.row));
+                notes.push(format!(
+                    "{} row {} is only in the base report",
+                    a.id, ra.row
+                ));
                 continue;
             };
             rows.push(RowChange {
@@ -323,7 +336,11 @@ pub fn diff(
         comparable: true,
         notes,
         max_l10_drop_pct,
-        largest_l10_drop_pct: if largest.0.is_finite() { largest.0 } else { 0.0 },
+        largest_l10_drop_pct: if largest.0.is_finite() {
+            largest.0
+        } else {
+            0.0
+        },
         largest_l10_drop_target: largest.1,
         bearings,
         failures,
@@ -392,7 +409,12 @@ fn table_rows(d: &ReportDiff) -> Vec<[String; 5]> {
 pub fn text(d: &ReportDiff) -> String {
     let mut s = format!(
         "base {} ({}, model revision {})\nnew  {} ({}, model revision {})\n",
-        d.base.file, d.base.route, d.base.model_revision, d.new.file, d.new.route, d.new.model_revision
+        d.base.file,
+        d.base.route,
+        d.base.model_revision,
+        d.new.file,
+        d.new.route,
+        d.new.model_revision
     );
     for n in &d.notes {
         s.push_str(&format!("note: {n}\n"));
@@ -422,7 +444,9 @@ pub fn text(d: &ReportDiff) -> String {
     };
     s.push_str(&line(header));
     let dashes: Vec<String> = w.iter().map(|n| "-".repeat(*n)).collect();
-    s.push_str(&line([&dashes[0], &dashes[1], &dashes[2], &dashes[3], &dashes[4]]));
+    s.push_str(&line([
+        &dashes[0], &dashes[1], &dashes[2], &dashes[3], &dashes[4],
+    ]));
     for r in &rows {
         s.push_str(&line([&r[0], &r[1], &r[2], &r[3], &r[4]]));
     }
@@ -434,7 +458,13 @@ pub fn text(d: &ReportDiff) -> String {
 pub fn markdown(d: &ReportDiff) -> String {
     let mut s = format!(
         "## Report diff: `{}` → `{}`\n\nBase `{}` ({}), new `{}` ({}), model revision {}.\n\n",
-        d.base.file, d.new.file, d.base.file, d.base.route, d.new.file, d.new.route, d.new.model_revision
+        d.base.file,
+        d.new.file,
+        d.base.file,
+        d.base.route,
+        d.new.file,
+        d.new.route,
+        d.new.model_revision
     );
     for n in &d.notes {
         s.push_str(&format!("- {n}\n"));

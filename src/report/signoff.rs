@@ -202,6 +202,17 @@ pub fn provenance(inputs: &RouteInputs) -> Provenance {
             });
         }
     }
+    if let Some(m) = &inputs.measured_wheels {
+        input_files.push(InputFile {
+            kind: "measured wheels".into(),
+            name: m.path.file_name().map_or_else(
+                || m.path.display().to_string(),
+                |n| n.to_string_lossy().into(),
+            ),
+            builtin: false,
+            sha256: m.sha256.clone(),
+        });
+    }
     Provenance {
         tool: "axlelife".into(),
         version: crate::route::TOOL_VERSION.into(),

@@ -73,6 +73,10 @@ pub struct Condition {
     pub joints: Option<JointInput>,
     /// Polygon harmonics (same on every wheel).
     pub polygon: Vec<HarmonicSpec>,
+    /// Measured wheels: each wheel's own harmonics, on top of `polygon` (absent: none; then it
+    /// is left out of the canonical JSON, so ids of conditions without it are unchanged).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wheel_harmonics: Vec<crate::excitation::measured_wheel::WheelHarmonics>,
     pub flats: Vec<FlatOnWheelSpec>,
     pub window_s: f64,
     pub settle_s: f64,
@@ -481,9 +485,11 @@ impl Observer for ConditionObserver {
     }
 }
 
-/// Wheels of one wheelset: the polygon on both wheels plus the flats of each wheel.
+/// Wheels of one wheelset: the polygon on both wheels, each wheel's measured harmonics, plus
+/// the flats of each wheel.
 struct WheelsetProfile {
     polygon: WheelPolygon,
+    measured: [WheelPolygon; 2],
     flats: [Vec<WheelFlat>; 2],
 }
 
@@ -491,6 +497,7 @@ impl crate::dynamics::excitation_input::WheelProfile for WheelsetProfile {
     #[inline]
     fn radius_deviation(&self, wheel: usize, beta: f64) -> f64 {
         self.polygon.radius_deviation(beta)
+            + self.measured[wheel].radius_deviation(beta)
             + self.flats[wheel]
                 .iter()
                 .map(|f| f.radius_deviation(beta))
@@ -610,8 +617,23 @@ fn build_wheels(
                 }
             }
         }
+        let measured = [
+            crate::excitation::measured_wheel::WheelSide::Left,
+            crate::excitation::measured_wheel::WheelSide::Right,
+        ]
+        .map(|side| {
+            WheelPolygon::new(
+                radius,
+                c.wheel_harmonics
+                    .iter()
+                    .filter(|w| w.wheelset == ws && w.side == side)
+                    .flat_map(|w| w.harmonics.iter().copied().map(Harmonic::from))
+                    .collect(),
+            )
+        });
         out.push(Box::new(WheelsetProfile {
             polygon: polygon.clone(),
+            measured,
             flats,
         }));
     }

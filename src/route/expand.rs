@@ -52,6 +52,7 @@ use super::{sha256_hex, RouteInputs};
 use crate::config;
 use crate::config::route::{CurveHand, RouteSpec};
 use crate::error::Error;
+use crate::excitation::measured_wheel::WheelHarmonics;
 use crate::excitation::polygon::{HarmonicSpec, PolygonGrowth};
 use sha2::{Digest, Sha256};
 
@@ -66,16 +67,86 @@ pub struct PolygonNode {
     pub weight: f64,
     /// Harmonics at this mileage.
     pub harmonics: Vec<HarmonicSpec>,
+    /// Measured wheels: each wheel's own harmonics at this mileage (then `harmonics` is
+    /// empty); empty otherwise.
+    pub wheels: Vec<WheelHarmonics>,
 }
 
 impl PolygonNode {
-    /// Largest harmonic amplitude, mm.
+    /// Largest harmonic amplitude, mm (of any wheel, for measured wheels).
     pub fn amplitude_mm(&self) -> f64 {
         self.harmonics
             .iter()
+            .chain(self.wheels.iter().flat_map(|w| w.harmonics.iter()))
             .map(|h| h.amplitude_mm)
             .fold(0.0, f64::max)
     }
+}
+
+/// Measured wheels grown by the growth law: each growth order's increase from `km0` (the
+/// wheels' mileage since reprofiling when measured) to `km0 + km` is added to the measured
+/// amplitude of that order, in the measured phase; an order the measurement does not resolve
+/// starts from 0 with the growth table's phase. A decrease in the table is applied as well, but
+/// an amplitude never goes below 0.
+pub fn grow_measured(
+    wheels: &[WheelHarmonics],
+    growth: &[crate::excitation::polygon::GrowthOrderSpec],
+    km0: f64,
+    km: f64,
+) -> Vec<WheelHarmonics> {
+    wheels
+        .iter()
+        .map(|w| {
+            let mut w = w.clone();
+            for o in growth {
+                let delta =
+                    PolygonGrowth::amplitude_mm(o, km0 + km) - PolygonGrowth::amplitude_mm(o, km0);
+                match w.harmonics.iter_mut().find(|h| h.order == o.order) {
+                    Some(h) => h.amplitude_mm = (h.amplitude_mm + delta).max(0.0),
+                    None => w.harmonics.push(HarmonicSpec {
+                        order: o.order,
+                        amplitude_mm: delta.max(0.0),
+                        phase_deg: o.phase_deg,
+                    }),
+                }
+            }
+            w.harmonics.sort_by_key(|h| h.order);
+            w
+        })
+        .collect()
+}
+
+/// The polygon nodes of a loaded route: [`polygon_nodes`], or with measured wheels one node
+/// of the measured state (`run`) or the grid nodes of the measured state grown by the growth
+/// law (interval sweeps; mileage counted from the measurement).
+pub fn polygon_nodes_for(inputs: &RouteInputs) -> Vec<PolygonNode> {
+    let r = &inputs.route.value;
+    let Some(m) = &inputs.measured_wheels else {
+        return polygon_nodes(r);
+    };
+    if !m.grow {
+        return vec![PolygonNode {
+            index: 0,
+            mileage_km: 0.0,
+            weight: 1.0,
+            harmonics: Vec::new(),
+            wheels: m.wheels.clone(),
+        }];
+    }
+    let w = &r.wheels;
+    cycle_weights(w.reprofiling_interval_km, w.polygon_grid_km)
+        .into_iter()
+        .map(|(k, weight)| {
+            let km = k as f64 * w.polygon_grid_km;
+            PolygonNode {
+                index: k,
+                mileage_km: km,
+                weight,
+                harmonics: Vec::new(),
+                wheels: grow_measured(&m.wheels, &w.polygon, m.km_since_reprofiling, km),
+            }
+        })
+        .collect()
 }
 
 /// Trapezoid weights of the common grid k·g for the cycle [0, I] (see the module docs):
@@ -113,6 +184,7 @@ pub fn polygon_nodes(route: &RouteSpec) -> Vec<PolygonNode> {
             mileage_km: 0.0,
             weight: 1.0,
             harmonics: Vec::new(),
+            wheels: Vec::new(),
         }];
     }
     let growth = PolygonGrowth {
@@ -135,6 +207,7 @@ pub fn polygon_nodes(route: &RouteSpec) -> Vec<PolygonNode> {
                         phase_deg: o.phase_deg,
                     })
                     .collect(),
+                wheels: Vec::new(),
             }
         })
         .collect()
@@ -203,7 +276,7 @@ pub const MAX_CONDITIONS: usize = 100_000;
 pub fn expand(inputs: &RouteInputs) -> Result<Expansion, Error> {
     let r = &inputs.route.value;
     let sim = &r.simulation;
-    let nodes = polygon_nodes(r);
+    let nodes = polygon_nodes_for(inputs);
     let route_length_km: f64 = r.segments.iter().map(|s| s.length_km).sum();
     let share_sum: f64 = r.load_states.iter().map(|l| l.share).sum();
     let n_seeds = sim.seeds_per_condition.max(1);
@@ -327,6 +400,7 @@ pub fn expand(inputs: &RouteInputs) -> Result<Expansion, Error> {
                             rail_roughness: seg.irregularity.rail_roughness.clone(),
                             joints: *joint,
                             polygon: node.harmonics.clone(),
+                            wheel_harmonics: node.wheels.clone(),
                             flats: r.wheels.flats.clone(),
                             window_s: sim.window_s,
                             settle_s: sim.settle_s,

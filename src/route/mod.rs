@@ -73,6 +73,75 @@ pub struct RouteInputs {
     /// revision. Unchanged by comments, formatting, key order or `250` vs `250.0`; `merge`
     /// compares it, so a comment edit between `conditions` and `merge` is not a stale result.
     pub content_digest: String,
+    /// Measured wheels (route `wheels.measured_file`, or `plan --from-measured`).
+    pub measured_wheels: Option<MeasuredWheelsInput>,
+}
+
+/// Measured wheels of a route: every wheel's harmonics (model convention) from the file.
+#[derive(Debug, Clone)]
+pub struct MeasuredWheelsInput {
+    pub path: PathBuf,
+    pub sha256: String,
+    pub wheels: Vec<crate::excitation::measured_wheel::WheelHarmonics>,
+    /// The wheels' mileage since reprofiling when measured (`@km_since_reprofiling`, default 0):
+    /// the growth law continues from there.
+    pub km_since_reprofiling: f64,
+    /// Grow the measured state with the growth law over the reprofiling cycle (interval
+    /// sweeps); `false`: the measured state alone (`run`).
+    pub grow: bool,
+}
+
+/// Read a measured wheel file for a route on a vehicle with wheels of `diameter_mm` (used when
+/// the file has no `@wheel_diameter_mm`); every one of the eight wheels must be in it.
+pub fn read_measured_wheels(
+    path: &std::path::Path,
+    diameter_mm: Option<f64>,
+) -> Result<MeasuredWheelsInput, Error> {
+    let m = crate::excitation::measured_wheel::read(path, diameter_mm)?;
+    let missing = m.missing_wheels();
+    if !missing.is_empty() {
+        return Err(InputError::new(format!(
+            "a route needs all eight wheels of the car; the file lacks {} (it has {})",
+            missing.join(", "),
+            m.wheels
+                .iter()
+                .map(|w| w.position.id())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
+        .in_file(path)
+        .into());
+    }
+    Ok(MeasuredWheelsInput {
+        path: path.to_path_buf(),
+        sha256: m.sha256.clone(),
+        wheels: m.harmonics(),
+        km_since_reprofiling: m.km_since_reprofiling.unwrap_or(0.0),
+        grow: false,
+    })
+}
+
+/// The route's inputs with the measured wheels of `path` (`plan --from-measured`; relative to
+/// the working directory), replacing any of the route file's; the digests cover the file.
+pub fn with_measured_wheels(
+    inputs: &RouteInputs,
+    path: &std::path::Path,
+) -> Result<RouteInputs, Error> {
+    let d = inputs.vehicle.value.wheelset.wheel_diameter_m * 1000.0;
+    let m = read_measured_wheels(path, Some(d)).map_err(|e| match e {
+        Error::Io { path, source } => Error::from(
+            InputError::new(format!("cannot read {}: {source}", path.display()))
+                .field("--from-measured"),
+        ),
+        other => other,
+    })?;
+    let mut i = inputs.clone();
+    let extend =
+        |digest: &str| sha256_hex(format!("{digest}\nmeasured wheels {}", m.sha256).as_bytes());
+    i.input_digest = extend(&i.input_digest);
+    i.content_digest = extend(&i.content_digest);
+    i.measured_wheels = Some(m);
+    Ok(i)
 }
 
 fn looks_like_path(s: &str) -> bool {
@@ -167,6 +236,27 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
             absorb(&mut errors, e);
         }
     }
+    let mut measured_wheels = None;
+    if let Some(m) = &r.wheels.measured_file {
+        let path = PathBuf::from(config::resolve_relative(m, &route.source));
+        let d = vehicle
+            .as_ref()
+            .ok()
+            .map(|v| v.value.wheelset.wheel_diameter_m * 1000.0);
+        match read_measured_wheels(&path, d) {
+            Ok(w) => measured_wheels = Some(w),
+            Err(Error::Io { path, source }) => absorb(
+                &mut errors,
+                config::field_error(
+                    &route,
+                    "wheels.measured_file",
+                    m,
+                    format!("cannot read {}: {source}", path.display()),
+                ),
+            ),
+            Err(e) => absorb(&mut errors, e),
+        }
+    }
     let (vehicle, bearing, track) = match (vehicle, bearing, track) {
         (Ok(v), Ok(b), Ok(t)) if errors.is_empty() => (v, b, t),
         (v, b, t) => {
@@ -185,6 +275,9 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
     for f in segment_files.iter().flatten() {
         h.update(f.sha256.as_bytes());
     }
+    if let Some(m) = &measured_wheels {
+        h.update(m.sha256.as_bytes());
+    }
     let input_digest = hex(&h.finalize());
     let mut h = Sha256::new();
     h.update(format!("axlelife {TOOL_VERSION} model {MODEL_REVISION}\n").as_bytes());
@@ -201,6 +294,9 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
     for f in segment_files.iter().flatten() {
         h.update(f.sha256.as_bytes());
     }
+    if let Some(m) = &measured_wheels {
+        h.update(m.sha256.as_bytes());
+    }
     let content_digest = hex(&h.finalize());
     Ok(RouteInputs {
         route,
@@ -210,6 +306,7 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
         segment_files,
         input_digest,
         content_digest,
+        measured_wheels,
     })
 }
 

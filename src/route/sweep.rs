@@ -15,9 +15,14 @@ pub const MAX_INTERVAL_KM: f64 = 2e6;
 pub const MAX_INTERVALS: usize = 1000;
 
 /// The route's inputs with another reprofiling interval (everything else unchanged).
+/// Measured wheels are grown with the growth law over each interval (the interval is then the
+/// km from the measurement until reprofiling).
 pub fn with_interval(inputs: &RouteInputs, interval_km: f64) -> RouteInputs {
     let mut i = inputs.clone();
     i.route.value.wheels.reprofiling_interval_km = interval_km;
+    if let Some(m) = i.measured_wheels.as_mut() {
+        m.grow = true;
+    }
     i
 }
 

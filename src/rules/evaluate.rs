@@ -160,8 +160,8 @@ fn evaluate_rule(
             ))
         }
         (Some(kind), Some(base)) => {
-            let base_values = target_values(rule, base)
-                .map_err(|e| format!("in the baseline report: {e}"))?;
+            let base_values =
+                target_values(rule, base).map_err(|e| format!("in the baseline report: {e}"))?;
             let mut out = Vec::with_capacity(values.len());
             for (i, (target, v)) in values.into_iter().enumerate() {
                 // Route scope: one target each, named after each report's route.
