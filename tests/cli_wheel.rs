@@ -11,7 +11,10 @@ use std::path::Path;
 
 /// (wheel id, [(order, amplitude µm, phase rad)]) → long-layout CSV with `n` uniform samples in
 /// degrees, deviation in µm; the deviation is `mean + Σ A sin(order·θ + φ)`.
-fn long_csv(wheels: &[(&str, Vec<(u32, f64, f64)>)], n: usize, mean_um: f64) -> String {
+/// (order, amplitude µm, phase rad) of a synthetic wheel.
+type Orders = Vec<(u32, f64, f64)>;
+
+fn long_csv(wheels: &[(&str, Orders)], n: usize, mean_um: f64) -> String {
     let mut s = String::from(
         "# synthetic wheels\n# @wheel_diameter_mm: 920\nwheel,angle_deg,deviation_um\n",
     );
@@ -34,7 +37,7 @@ fn wheel_json(dir: &Path, file: &str) -> Value {
     r.json()
 }
 
-fn order<'a>(w: &'a Value, n: u64) -> &'a Value {
+fn order(w: &Value, n: u64) -> &Value {
     w["orders"]
         .as_array()
         .unwrap()
@@ -284,7 +287,7 @@ fn bad_files_exit_2_with_the_line() {
         ),
         (
             "column.csv",
-            format!("wheel,angle_deg,deviation_um,speed\n"),
+            "wheel,angle_deg,deviation_um,speed\n".to_string(),
             vec!["column.csv:1:4", "`header` = speed", "unknown column"],
         ),
         (

@@ -217,7 +217,7 @@ pub(crate) fn build_plan(
             sha256: m.sha256.clone(),
             km_since_reprofiling: m.km_since_reprofiling,
             meaning: "each interval is the km from the measurement until reprofiling; the \
-                          polygon grows from the measured amplitudes by the route's growth law"
+                          polygon grows from the measured amplitudes by the route's growth law."
                 .into(),
         }),
         timing: crate::report::Timing {

@@ -592,7 +592,7 @@ pub fn parse(
     }
     // (wheel, track) → column of deviations and unit factor to mm.
     let long = names.iter().any(|n| n == "wheel");
-    let mut groups: Vec<(WheelPosition, String, usize, Vec<(f64, f64, f64)>)> = Vec::new();
+    let mut groups: Vec<Group> = Vec::new();
     let number = |line: usize, col: usize, name: &str, cell: &str| -> Result<f64, Error> {
         let v: f64 = cell.parse().map_err(|_| {
             Error::from(
@@ -988,10 +988,14 @@ pub fn parse(
     })
 }
 
+/// Samples of one (wheel, track) while reading: position, track label, file line of the first
+/// sample, and (angle rad, deviation mm, position as written).
+type Group = (WheelPosition, String, usize, Vec<(f64, f64, f64)>);
+
 #[allow(clippy::too_many_arguments)]
 fn push_sample(
     ctx: &Ctx<'_>,
-    g: &mut (WheelPosition, String, usize, Vec<(f64, f64, f64)>),
+    g: &mut Group,
     line: usize,
     pos_col: usize,
     pos_name: &str,

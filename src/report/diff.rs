@@ -300,7 +300,8 @@ pub fn diff(
             l10s.push((format!("{}.row{}", a.id, r.row), &r.figures[0]));
         }
         for (target, fc) in l10s {
-            let drop = -fc.change_pct.unwrap_or(0.0);
+            // 0 − x, not −x: no "-0" for an unchanged life.
+            let drop = 0.0 - fc.change_pct.unwrap_or(0.0);
             if drop > largest.0 {
                 largest = (drop, target.clone());
             }

@@ -246,6 +246,33 @@ pub fn validity(r: &Report, inputs: &RouteInputs) -> Validity {
         topic: "life_methods".into(),
         text: life_methods_text(r),
     });
+    if let Some(m) = &inputs.measured_wheels {
+        // The file name only: the path depends on where the command ran.
+        let name = m.path.file_name().map_or_else(
+            || m.path.display().to_string(),
+            |n| n.to_string_lossy().into(),
+        );
+        notes.push(ValidityNote {
+            topic: "measured_wheels".into(),
+            text: if m.grow {
+                format!(
+                    "The polygon states grow from the measured wheels of {} ({} km since \
+                     reprofiling when measured) by the growth law in `polygon_growth`; their \
+                     mileage counts from the measurement.",
+                    name, m.km_since_reprofiling
+                )
+            } else {
+                format!(
+                    "The wheels are the measured state of {}, each wheel with its own orders \
+                     1–{} (one polygon state): the life as if the wheels stayed as measured. \
+                     The growth law in `polygon_growth` is not used here; `axlelife plan \
+                     --from-measured` grows the measured state with it.",
+                    name,
+                    crate::excitation::measured_wheel::DYNAMICS_MAX_ORDER
+                )
+            },
+        });
+    }
     if seeds <= 1 {
         notes.push(ValidityNote {
             topic: "single_seed".into(),

@@ -183,7 +183,7 @@ fn evaluate_rule(
                 out.push((
                     target,
                     match kind {
-                        BaselineLimit::Drop => -change,
+                        BaselineLimit::Drop => 0.0 - change,
                         BaselineLimit::Rise => change,
                     },
                 ));
