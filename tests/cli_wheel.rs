@@ -536,3 +536,63 @@ fn plan_from_measured_grows_the_measured_state() {
     )
     .bad_input(&["bad.csv:2:3"]);
 }
+
+#[test]
+fn a_vehicle_case_takes_measured_wheels() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let case = |name: &str, excitation: &str| {
+        format!(
+            "name: {name}\nmodel: vehicle\nvehicle: crh-paper\ntrack: crts2-slab\nbearing: tbu-130x240x160\n\
+             speed_kmh: 250\nduration_s: 0.35\nsettle_s: 0.15\nexcitation:\n{excitation}\n\
+             output:\n  rate_hz: 5000\n  channels: [axlebox1_left_radial_force_n]\n"
+        )
+    };
+    // The same 40 µm 20th order on every wheel: as the case's polygon, and measured.
+    write_file(
+        dir,
+        "poly.yaml",
+        &case(
+            "poly",
+            "  wheel_polygon:\n    - {order: 20, amplitude_mm: 0.04, phase_deg: 0}",
+        ),
+    );
+    write_file(
+        dir,
+        "meas.yaml",
+        &case("meas", "  measured_wheels_file: wheels.csv"),
+    );
+    write_file(dir, "wheels.csv", &eight_wheels_csv(0.0));
+    let peak = |c: &str, out: &str| -> f64 {
+        let r = axlelife_in(dir, &["simulate", c, "--out", out]);
+        assert_eq!(r.code, 0, "{c}: {}\n{}", r.stdout, r.stderr);
+        let v: Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(out).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        v["peak_outer_contact_load_max_n"].as_f64().unwrap()
+    };
+    let (a, b) = (peak("poly.yaml", "p"), peak("meas.yaml", "m"));
+    eprintln!("case: polygon {a} N, measured {b} N");
+    assert!((a / b - 1.0).abs() < 1e-9, "{a} vs {b}");
+    // A wheelset model cannot take them; a missing file is named.
+    let ws = std::fs::read_to_string(dir.join("meas.yaml"))
+        .unwrap()
+        .replace("model: vehicle", "model: wheelset");
+    write_file(dir, "ws.yaml", &ws);
+    axlelife_in(dir, &["simulate", "ws.yaml", "--out", "w"]).bad_input(&[
+        "ws.yaml",
+        "measured_wheels_file",
+        "model: vehicle",
+    ]);
+    write_file(
+        dir,
+        "gone.yaml",
+        &case("gone", "  measured_wheels_file: gone.csv"),
+    );
+    axlelife_in(dir, &["simulate", "gone.yaml", "--out", "g"]).bad_input(&[
+        "gone.yaml:",
+        "measured_wheels_file",
+        "gone.csv",
+    ]);
+}

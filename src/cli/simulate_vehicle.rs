@@ -167,6 +167,26 @@ pub fn run(
         }
     }
     let (duration, seed) = a.duration_and_seed(case)?;
+    let measured_wheels = match &case.excitation.measured_wheels_file {
+        Some(m) => {
+            let path = std::path::PathBuf::from(config::resolve_relative(m, &loaded.source));
+            crate::route::read_measured_wheels(
+                &path,
+                Some(vehicle.wheelset.wheel_diameter_m * 1000.0),
+            )
+            .map_err(|e| match e {
+                Error::Io { path, source } => config::field_error(
+                    loaded,
+                    "excitation.measured_wheels_file",
+                    m,
+                    format!("cannot read {}: {source}", path.display()),
+                ),
+                other => other,
+            })?
+            .wheels
+        }
+        None => Vec::new(),
+    };
     let spectrum = match &case.excitation.track_irregularity {
         Some(t) => Some(load_spectrum(&t.spectrum, loaded)?),
         None => None,
@@ -197,6 +217,7 @@ pub fn run(
             seed,
             duration_s: duration,
             record: record.clone(),
+            measured_wheels,
         },
         progress,
     )?;

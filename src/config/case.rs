@@ -82,6 +82,11 @@ pub struct ExcitationSpec {
     /// Random track irregularity synthesised from a spectrum (`model: vehicle` only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub track_irregularity: Option<IrregularitySpec>,
+    /// Measured wheel out-of-roundness CSV of all eight wheels (relative to this file; format in
+    /// docs/measured-wheels-and-baselines.md; `model: vehicle` only): each wheel gets its own
+    /// measured orders 1–40, on top of `wheel_polygon`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub measured_wheels_file: Option<String>,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -241,6 +246,16 @@ impl Validate for CaseSpec {
                 v.item("track_irregularity", t);
             }
         });
+        if let (Some(m), true) = (
+            &self.excitation.measured_wheels_file,
+            self.model != CaseModel::Vehicle,
+        ) {
+            v.fail(
+                "excitation.measured_wheels_file",
+                m,
+                "measured wheels need `model: vehicle` (all eight wheels of the car)",
+            );
+        }
         if self.excitation.track_irregularity.is_some() && self.model != CaseModel::Vehicle {
             v.fail(
                 "excitation.track_irregularity",

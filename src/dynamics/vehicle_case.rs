@@ -47,6 +47,20 @@ pub struct VehicleCaseInputs<'a> {
     pub duration_s: f64,
     /// Channels (by index into the model's channel names) to record in full.
     pub record: Vec<usize>,
+    /// Measured wheels (`excitation.measured_wheels_file`, read by the caller): each wheel's own
+    /// harmonics, added to the case's polygon. Empty: none.
+    pub measured_wheels: Vec<crate::excitation::measured_wheel::WheelHarmonics>,
+}
+
+/// A wheelset whose two wheels have their own radius functions (measured wheels, plus the
+/// case's polygon where it applies).
+struct TwoWheels([WheelPolygon; 2]);
+
+impl WheelProfile for TwoWheels {
+    #[inline]
+    fn radius_deviation(&self, wheel: usize, beta: f64) -> f64 {
+        self.0[wheel].radius_deviation(beta)
+    }
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -361,6 +375,33 @@ pub fn run_vehicle_case(
             let on = case.excitation.polygon_wheelsets.is_empty()
                 || case.excitation.polygon_wheelsets.contains(&w);
             let polygon = WheelPolygon::new(radius, harmonics.clone());
+            if inp.measured_wheels.iter().any(|m| m.wheelset == w) {
+                use crate::excitation::measured_wheel::WheelSide;
+                let side = |k: usize, s: WheelSide| {
+                    let poly_here = on
+                        && match case.excitation.polygon_side {
+                            PolygonSide::Both => true,
+                            PolygonSide::Left => k == 0,
+                            PolygonSide::Right => k == 1,
+                        };
+                    let mut h: Vec<Harmonic> = if poly_here {
+                        harmonics.clone()
+                    } else {
+                        Vec::new()
+                    };
+                    h.extend(
+                        inp.measured_wheels
+                            .iter()
+                            .filter(|m| m.wheelset == w && m.side == s)
+                            .flat_map(|m| m.harmonics.iter().copied().map(Harmonic::from)),
+                    );
+                    WheelPolygon::new(radius, h)
+                };
+                return Box::new(TwoWheels([
+                    side(0, WheelSide::Left),
+                    side(1, WheelSide::Right),
+                ])) as Box<dyn WheelProfile>;
+            }
             match (on && !harmonics.is_empty(), case.excitation.polygon_side) {
                 (false, _) => Box::new(RoundWheel) as Box<dyn WheelProfile>,
                 (true, PolygonSide::Both) => Box::new(polygon),
