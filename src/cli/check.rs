@@ -19,6 +19,11 @@ pub struct CheckArgs {
     pub junit: Option<PathBuf>,
     #[command(flatten)]
     pub output: super::output_format::FormatArgs,
+    /// Baseline report for rules that limit the change against it (`max_drop_pct_vs_baseline`,
+    /// `max_rise_pct_vs_baseline`); it must be comparable (same bearings, life method and model
+    /// revision, else exit 2).
+    #[arg(long)]
+    pub baseline: Option<PathBuf>,
 }
 
 pub fn run(a: CheckArgs) -> crate::Result<u8> {
@@ -32,7 +37,14 @@ pub fn run(a: CheckArgs) -> crate::Result<u8> {
             a.report.display()
         );
     }
-    check_and_print(&set, &report, a.output.get().into(), a.junit.as_deref())
+    let format = a.output.get().into();
+    if let Some(bp) = &a.baseline {
+        let base = rules::read_report(bp)?;
+        crate::report::diff::check_comparable(&base, bp, &report, &a.report)?;
+        let outcome = rules::evaluate_with_baseline(&set, &report, Some(&base))?;
+        return print_outcome(&outcome, format, a.junit.as_deref());
+    }
+    check_and_print(&set, &report, format, a.junit.as_deref())
 }
 
 /// Evaluate, write the JUnit file if asked, print the table; returns the exit code. `run

@@ -52,9 +52,23 @@ struct DryRunCondition<'a> {
     speed_kmh: f64,
     payload_kg: f64,
     polygon_mm: Vec<f64>,
+    /// Wheels with measured out-of-roundness (0: the growth law's polygon).
+    #[serde(skip_serializing_if = "is_zero")]
+    measured_wheels: usize,
+    /// Largest measured order's amplitude, mm.
+    #[serde(skip_serializing_if = "is_zero_f")]
+    measured_largest_mm: f64,
     seed: u64,
     /// The seed as text (above 2^53 a JSON number loses digits in many tools).
     seed_text: String,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
+}
+
+fn is_zero_f(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// What `run` prints with `--format json|markdown` (without --rules).
@@ -144,6 +158,13 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
                     .iter()
                     .map(|h| significant(h.amplitude_mm, 6))
                     .collect(),
+                measured_wheels: c.wheel_harmonics.len(),
+                measured_largest_mm: c
+                    .wheel_harmonics
+                    .iter()
+                    .flat_map(|w| w.harmonics.iter())
+                    .map(|h| significant(h.amplitude_mm, 6))
+                    .fold(0.0, f64::max),
                 seed: c.seed,
                 seed_text: c.seed.to_string(),
             })
@@ -161,8 +182,17 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
                 let tick = super::output_format::human;
                 for c in &list.list {
                     let polygon: Vec<String> = c.polygon_mm.iter().map(|&x| tick(x)).collect();
+                    let measured = if c.measured_wheels == 0 {
+                        String::new()
+                    } else {
+                        format!(
+                            " measured wheels ({} wheels, largest order {} mm)",
+                            c.measured_wheels,
+                            tick(c.measured_largest_mm)
+                        )
+                    };
                     println!(
-                        "{} {} km/h payload {} kg polygon [{}] mm seed {}",
+                        "{} {} km/h payload {} kg polygon [{}] mm{measured} seed {}",
                         c.id,
                         tick(c.speed_kmh),
                         tick(c.payload_kg),
