@@ -165,7 +165,10 @@ fn box_modes_on_the_bearing_match_the_linearised_eigenvalues() {
         let periods = (crossings.len() - 1) as f64;
         let f_sim = periods / (crossings[crossings.len() - 1] - crossings[0]);
         let err = (f_sim - f_lin).abs() / f_lin;
-        eprintln!("mode {f_lin:.1} Hz linearised, {f_sim:.1} Hz simulated ({:.3} %)", 100.0 * err);
+        eprintln!(
+            "mode {f_lin:.1} Hz linearised, {f_sim:.1} Hz simulated ({:.3} %)",
+            100.0 * err
+        );
         assert!(err < 0.02, "{f_lin} Hz linearised vs {f_sim} Hz simulated");
     }
 }

@@ -176,8 +176,13 @@ fn reports_that_are_not_comparable_exit_2_saying_why() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let mut rev = reference();
+    let base_rev = rev.tool.model_revision;
     rev.tool.model_revision += 1;
     let rev = write_report(dir, "rev.json", &rev);
+    let rev_msg = format!(
+        "different simulation-model revision: base {base_rev}, new {}",
+        base_rev + 1
+    );
     let mut method = reference();
     method.method = "something else".into();
     let method = write_report(dir, "method.json", &method);
@@ -185,7 +190,7 @@ fn reports_that_are_not_comparable_exit_2_saying_why() {
     bearing.bearing = "my-bearing.yaml".into();
     let bearing = write_report(dir, "bearing.json", &bearing);
     for (p, want) in [
-        (&rev, "different simulation-model revision: base 4, new 5"),
+        (&rev, rev_msg.as_str()),
         (&method, "different life method"),
         (
             &bearing,

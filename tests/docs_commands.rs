@@ -141,7 +141,7 @@ fn items(doc: &str, md: &str) -> Vec<Item> {
 fn workdir() -> tempfile::TempDir {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = tempfile::tempdir().unwrap();
-    for d in ["profiles", "rules", "reports"] {
+    for d in ["profiles", "rules", "reports", "examples"] {
         std::os::unix::fs::symlink(root.join(d), dir.path().join(d)).unwrap();
     }
     std::fs::create_dir(dir.path().join("out")).unwrap();
@@ -181,7 +181,7 @@ fn writes_into_the_repository(args: &[String]) -> Option<&String> {
     args.windows(2)
         .find(|w| {
             matches!(w[0].as_str(), "--out" | "--junit")
-                && ["profiles", "rules", "reports"]
+                && ["profiles", "rules", "reports", "examples"]
                     .iter()
                     .any(|d| Path::new(&w[1]).starts_with(d))
         })

@@ -88,6 +88,10 @@ fn flexible_wheelsets_keep_the_static_loads_and_change_the_polygon_line() {
     assert!(lr > 100.0, "{lr}");
     assert!(lf > 1.2 * lr, "{lf} vs {lr}");
     for s in [&rigid, &flex] {
-        assert!(s["numerical_health"]["healthy"].as_bool().unwrap(), "{}", s["numerical_health"]);
+        assert!(
+            s["numerical_health"]["healthy"].as_bool().unwrap(),
+            "{}",
+            s["numerical_health"]
+        );
     }
 }

@@ -67,7 +67,8 @@ impl BearingGeometry {
             contact_damping: s.contact_damping_s,
             row_offset: 0.5 * s.row_spacing_mm.unwrap_or(0.5 * s.width_mm) * mm,
             cup_contact_radius: 0.5
-                * (s.pitch_diameter_mm + s.roller_mean_diameter_mm * (s.contact_angle_outer_deg * deg).cos())
+                * (s.pitch_diameter_mm
+                    + s.roller_mean_diameter_mm * (s.contact_angle_outer_deg * deg).cos())
                 * mm,
             youngs_modulus: s.material.youngs_modulus_gpa * 1e9,
             poisson_ratio: s.material.poisson_ratio,

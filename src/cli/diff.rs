@@ -19,9 +19,8 @@ pub struct DiffArgs {
     /// the baseline's.
     #[arg(long)]
     pub max_l10_drop_pct: Option<f64>,
-    /// Output format on stdout (markdown suits a CI job summary).
-    #[arg(long, value_enum, default_value = "text")]
-    pub format: Format,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
     /// Also write JUnit XML (one test case per bearing and row `l10_km`) to this file.
     #[arg(long)]
     pub junit: Option<PathBuf>,
@@ -56,7 +55,7 @@ pub fn run(a: DiffArgs) -> crate::Result<u8> {
     }
     print!(
         "{}",
-        match a.format {
+        match Format::from(a.output.get()) {
             Format::Text => diff::text(&d),
             Format::Json => diff::json(&d),
             Format::Markdown => diff::markdown(&d),

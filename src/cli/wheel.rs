@@ -15,12 +15,8 @@ pub struct WheelArgs {
     /// Measured wheel CSV (long layout `wheel,[track,]angle_deg|arc_mm,deviation_um|deviation_mm`
     /// or wide layout `angle_deg|arc_mm,wheel1_left_um,…`; see docs/measured-wheels-and-baselines.md).
     pub file: PathBuf,
-    /// Print JSON (the same as `--format json`).
-    #[arg(long, conflicts_with = "format")]
-    pub json: bool,
-    /// Output format on stdout.
-    #[arg(long, value_enum, default_value = "text")]
-    pub format: Format,
+    #[command(flatten)]
+    pub output: super::output_format::FormatArgs,
     /// Wheel diameter, mm, when the file has no `# @wheel_diameter_mm:` (needed for positions in
     /// mm of arc; gives the wavelengths).
     #[arg(long)]
@@ -386,7 +382,7 @@ pub fn run(a: WheelArgs) -> crate::Result<u8> {
     if let Some(p) = &a.plot {
         crate::report_io::write_atomic(p, plot_svg(&r).as_bytes())?;
     }
-    let format = if a.json { Format::Json } else { a.format };
+    let format = Format::from(a.output.get());
     match format {
         Format::Json => super::print_json(&r)?,
         Format::Text => print!("{}", text(&r)),

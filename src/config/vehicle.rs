@@ -210,9 +210,7 @@ impl Validate for VehicleSpec {
                 v.fail(
                     "wheelset.flexible.axle_sections",
                     format!("ending at {end} m"),
-                    format!(
-                        "must reach the bearing centres at half the journal spacing, {need} m"
-                    ),
+                    format!("must reach the bearing centres at half the journal spacing, {need} m"),
                 );
             }
             let b = 0.5 * self.wheel_rail.contact_spacing_m;
@@ -259,7 +257,12 @@ impl Validate for FlexibleWheelsetSpec {
         v.open_range("poisson_ratio", self.poisson_ratio, 0.0, 0.5);
         v.range("density_kg_m3", self.density_kg_m3, 1000.0, 20000.0);
         v.range("modal_damping_ratio", self.modal_damping_ratio, 0.0, 0.2);
-        v.range("max_mode_frequency_hz", self.max_mode_frequency_hz, 1500.0, 5000.0);
+        v.range(
+            "max_mode_frequency_hz",
+            self.max_mode_frequency_hz,
+            1500.0,
+            5000.0,
+        );
         if self.axle_sections.is_empty() {
             v.fail("axle_sections", "[]", "needs at least one section");
         }
@@ -270,12 +273,15 @@ impl Validate for FlexibleWheelsetSpec {
                     v.fail(
                         "to_m",
                         a.to_m,
-                        format!("must be above the previous section's end ({prev} m) and at most 3 m"),
+                        format!(
+                            "must be above the previous section's end ({prev} m) and at most 3 m"
+                        ),
                     );
                 }
                 v.range("outer_diameter_mm", a.outer_diameter_mm, 20.0, 600.0);
                 if v.finite("inner_diameter_mm", a.inner_diameter_mm)
-                    && !(a.inner_diameter_mm >= 0.0 && a.inner_diameter_mm < 0.9 * a.outer_diameter_mm)
+                    && !(a.inner_diameter_mm >= 0.0
+                        && a.inner_diameter_mm < 0.9 * a.outer_diameter_mm)
                 {
                     v.fail(
                         "inner_diameter_mm",
@@ -291,12 +297,19 @@ impl Validate for FlexibleWheelsetSpec {
         }
         v.nested("wheel", |v| {
             v.positive("mass_kg", self.wheel.mass_kg);
-            v.non_negative("diametral_inertia_kg_m2", self.wheel.diametral_inertia_kg_m2);
+            v.non_negative(
+                "diametral_inertia_kg_m2",
+                self.wheel.diametral_inertia_kg_m2,
+            );
         });
         for (i, d) in self.discs.iter().enumerate() {
             v.nested(format!("discs[{i}]"), |v| {
                 if v.finite("y_m", d.y_m) && d.y_m.abs() > prev {
-                    v.fail("y_m", d.y_m, format!("must lie on the axle (|y| ≤ {prev} m)"));
+                    v.fail(
+                        "y_m",
+                        d.y_m,
+                        format!("must lie on the axle (|y| ≤ {prev} m)"),
+                    );
                 }
                 v.positive("mass_kg", d.mass_kg);
                 v.non_negative("diametral_inertia_kg_m2", d.diametral_inertia_kg_m2);

@@ -803,7 +803,11 @@ impl Dynamics for CoupledModel {
                     for (a, &s0) in starts.iter().enumerate() {
                         if (s0..s0 + 2 * fl.modes()).contains(&i) {
                             let k = i - s0;
-                            let plane = if k < fl.modes() { "vertical" } else { "longitudinal" };
+                            let plane = if k < fl.modes() {
+                                "vertical"
+                            } else {
+                                "longitudinal"
+                            };
                             return format!(
                                 "wheelset {} {plane} bending mode {} ({:.0} Hz)",
                                 2 * b + a + 1,

@@ -92,7 +92,12 @@ impl AxleBeam {
             .axle_sections
             .iter()
             .map(|s| {
-                let r = (from, s.to_m, s.outer_diameter_mm * 1e-3, s.inner_diameter_mm * 1e-3);
+                let r = (
+                    from,
+                    s.to_m,
+                    s.outer_diameter_mm * 1e-3,
+                    s.inner_diameter_mm * 1e-3,
+                );
                 from = s.to_m;
                 r
             })
@@ -259,9 +264,7 @@ impl AxleBeam {
                 break;
             }
             let v = eig.eigenvectors.column(p).into_owned();
-            let mut shape = lt
-                .solve_upper_triangular(&v)
-                .expect("Lᵀ is regular");
+            let mut shape = lt.solve_upper_triangular(&v).expect("Lᵀ is regular");
             // Deterministic sign: the largest displacement is positive.
             let big = (0..nodes.len())
                 .map(|j| shape[2 * j])
@@ -379,7 +382,10 @@ mod tests {
             .value;
         let b = 0.5 * v.wheel_rail.contact_spacing_m;
         let dj = 0.5 * v.geometry.journal_spacing_m;
-        let f = v.wheelset.flexible.expect("crh-paper-flexible has a flexible wheelset");
+        let f = v
+            .wheelset
+            .flexible
+            .expect("crh-paper-flexible has a flexible wheelset");
         (AxleBeam::from_spec(&f, b), b, dj)
     }
 

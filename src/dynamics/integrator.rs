@@ -886,7 +886,9 @@ mod tests {
         assert_eq!(a.border.len(), 4);
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         let mut j = DMatrix::<f64>::zeros(n, n);
@@ -904,7 +906,10 @@ mod tests {
         let dense = j.clone().lu().solve(&rhs).unwrap();
         let blocked = a.solve(&j, &rhs).unwrap();
         // Both are backward stable on a well-conditioned matrix: agreement to rounding.
-        assert!((&dense - &blocked).amax() < 1e-12 * dense.amax(), "{dense} vs {blocked}");
+        assert!(
+            (&dense - &blocked).amax() < 1e-12 * dense.amax(),
+            "{dense} vs {blocked}"
+        );
         // One entry between blocks 0 and 1: the partition no longer holds.
         j[(blocks[0][2], blocks[1][3])] = 1e-3;
         assert!(!a.holds_for(&j));

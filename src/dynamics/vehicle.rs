@@ -370,7 +370,13 @@ mod tests {
         let nm = lf.flex.as_ref().map_or(0, |f| f.modes());
         assert!(nm >= 8, "{nm} bending modes below 2 kHz");
         assert_eq!(lf.dofs, 71 + 8 * nm);
-        assert_eq!(lf.mass_diagonal(lf.dofs).iter().filter(|&&m| m == 1.0).count(), 8 * nm);
+        assert_eq!(
+            lf.mass_diagonal(lf.dofs)
+                .iter()
+                .filter(|&&m| m == 1.0)
+                .count(),
+            8 * nm
+        );
         let m = l.mass_diagonal(l.dofs);
         assert!(m.iter().all(|&x| x > 0.0));
         let per_bearing = l.bearing_borne_mass() / 8.0 * GRAVITY;

@@ -49,7 +49,10 @@ pub fn render(r: &Report) -> String {
         s,
         "| bearing | L10 km | L10 years | L_nm km | row 1 L10 km | row 2 L10 km | rainflow L10 km | ISO 281 L10 km | P_eq kN | peak outer load kN | peak stress MPa | S0 | half-window spread % | damage with a wheel off the rail % |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     for b in &r.bearings {
         let _ = writeln!(
             s,

@@ -288,7 +288,7 @@ pub fn validity(r: &Report, inputs: &RouteInputs) -> Validity {
             notes.push(ValidityNote {
                 topic: "wheel_contact_loss".into(),
                 text: format!(
-                    "A wheel leaves the rail in {} of {} conditions ({:.1} % of the design                      distance; some wheel is off the rail for {:.2} % of all running). Those                      conditions are flagged `wheel_contact_loss`: their bearing loads include the                      impacts of landing wheels, which the model computes with a one-sided Hertz                      contact, rigid wheels and the rollers' contact damping, none of them                      validated against measured impact loads. Up to {:.1} % of a bearing's                      damage ({}) comes from them; the lives are only as good as those impacts.                      Check the flagged conditions against measured axle-box loads, or shorten                      the reprofiling interval until no wheel leaves the rail.",
+                    "A wheel leaves the rail in {} of {} conditions ({:.1} % of the design distance; some wheel is off the rail for {:.2} % of all running). Those conditions are flagged `wheel_contact_loss`: their bearing loads include the impacts of landing wheels, which the model computes with a one-sided Hertz contact, rigid wheels and the rollers' contact damping, none of them validated against measured impact loads. Up to {:.1} % of a bearing's damage ({}) comes from them; the lives are only as good as those impacts. Check the flagged conditions against measured axle-box loads, or shorten the reprofiling interval until no wheel leaves the rail.",
                     c.flagged_conditions,
                     c.conditions,
                     c.design_distance_share_pct,
@@ -357,20 +357,32 @@ pub fn validity(r: &Report, inputs: &RouteInputs) -> Validity {
 /// The route's running with a wheel off the rail, from the conditions' flags and the bearings'
 /// damage shares (`None` for reports without wheel–rail data).
 pub fn contact_loss_summary(r: &Report) -> Option<ContactLossSummary> {
-    let with: Vec<&crate::report::model::ConditionInfo> =
-        r.conditions.iter().filter(|c| c.wheel_rail.is_some()).collect();
+    let with: Vec<&crate::report::model::ConditionInfo> = r
+        .conditions
+        .iter()
+        .filter(|c| c.wheel_rail.is_some())
+        .collect();
     if with.is_empty() {
         return None;
     }
     let total: f64 = with.iter().map(|c| c.weight_km).sum();
     let flagged: Vec<_> = with
         .iter()
-        .filter(|c| c.validity_flags.iter().any(|f| f == FLAG_WHEEL_CONTACT_LOSS))
+        .filter(|c| {
+            c.validity_flags
+                .iter()
+                .any(|f| f == FLAG_WHEEL_CONTACT_LOSS)
+        })
         .collect();
     let km: f64 = flagged.iter().map(|c| c.weight_km).sum();
     let running: f64 = with
         .iter()
-        .map(|c| c.weight_km * c.wheel_rail.as_ref().map_or(0.0, |w| w.max_contact_loss_pct))
+        .map(|c| {
+            c.weight_km
+                * c.wheel_rail
+                    .as_ref()
+                    .map_or(0.0, |w| w.max_contact_loss_pct)
+        })
         .sum();
     let worst = r.bearings.iter().max_by(|a, b| {
         a.contact_loss_damage_share_pct
