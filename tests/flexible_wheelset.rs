@@ -11,6 +11,7 @@
 //!   the bearing's radial force line must differ from the rigid wheelset's box-inertia line
 //!   (measured 656 N against 359 N over 3 s) — checked here as "larger by at least 20 %", the
 //!   direction the modes below the excitation frequency give.
+//!
 //! The modal solution itself is checked against an exact Timoshenko transfer matrix in
 //! `dynamics::flexible_wheelset`'s unit tests.
 
@@ -92,6 +93,48 @@ fn flexible_wheelsets_keep_the_static_loads_and_change_the_polygon_line() {
             s["numerical_health"]["healthy"].as_bool().unwrap(),
             "{}",
             s["numerical_health"]
+        );
+    }
+}
+
+#[test]
+fn a_bad_flexible_wheelset_is_refused_with_the_field_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let v =
+        std::fs::read_to_string(root.join("profiles/vehicles/crh-paper-flexible.yaml")).unwrap();
+    let c = std::fs::read_to_string(root.join("profiles/cases/paper-none.yaml")).unwrap();
+    for (from, to, want) in [
+        (
+            "to_m: 1.09, outer_diameter_mm: 130",
+            "to_m: 0.95, outer_diameter_mm: 130",
+            "`wheelset.flexible.axle_sections` = ending at 0.95 m: must reach the bearing centres",
+        ),
+        (
+            "modal_damping_ratio: 0.01",
+            "modal_damping_ratio: 5",
+            "`wheelset.flexible.modal_damping_ratio` = 5: must be in [0, 0.2]",
+        ),
+    ] {
+        assert!(v.contains(from));
+        let vp = write_file(dir.path(), "v.yaml", &v.replace(from, to));
+        let case = c.replace(
+            "vehicle: crh-paper",
+            &format!("vehicle: {}", vp.to_str().unwrap()),
+        );
+        let cp = write_file(dir.path(), "c.yaml", &case);
+        let out = dir.path().join("out");
+        let r = axlelife(&[
+            "simulate",
+            cp.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(r.code, 2, "{}", r.stderr);
+        assert!(
+            r.stderr.contains(want) && r.stderr.contains("v.yaml:"),
+            "{}",
+            r.stderr
         );
     }
 }

@@ -61,7 +61,11 @@ fn the_four_paper_conditions_reproduce_the_papers_ratios_and_spectra() {
     for s in &results {
         // The run covers the duration to the nearest whole step.
         let dt = f(&s["time_step_s"]);
-        assert!((f(&s["simulated_s"]) - 3.5).abs() <= 0.5 * dt + 1e-9, "{}", s["simulated_s"]);
+        assert!(
+            (f(&s["simulated_s"]) - 3.5).abs() <= 0.5 * dt + 1e-9,
+            "{}",
+            s["simulated_s"]
+        );
         assert_eq!(s["peak_outer_contact_load_n"].as_array().unwrap().len(), 16);
         assert_eq!(
             s["max_outer_contact_load_by_position"]
