@@ -452,11 +452,14 @@ impl BearingModel {
         with_stiffness: bool,
         out: &mut BearingEvaluation,
     ) {
-        let rate = d_dot.map(|v| (v, RingTilt::default()));
+        const NO_TILT: RingTilt = RingTilt {
+            horizontal: 0.0,
+            vertical: 0.0,
+        };
         self.evaluate_tilted(
             d,
-            &RingTilt::default(),
-            rate.as_ref().map(|(v, t)| (*v, t)),
+            &NO_TILT,
+            d_dot.map(|v| (v, &NO_TILT)),
             cage_angle,
             op,
             with_stiffness,
@@ -483,7 +486,7 @@ impl BearingModel {
         with_stiffness: bool,
         out: &mut BearingEvaluation,
     ) {
-        let tilt_rate = d_dot.map(|(_, t)| *t);
+        let tilt_rate = d_dot.map_or(RingTilt::default(), |(_, t)| *t);
         let d_dot = d_dot.map(|(v, _)| v);
         let beta = self.geometry.contact_damping;
         let fc = self.geometry.centrifugal_force(op.cage_angular_speed);
@@ -517,10 +520,9 @@ impl BearingModel {
                 let mut r = self.law.loads_warm(delta, f_rad, &mut warm[j]);
                 if let Some(v) = d_dot {
                     if r.stiffness > 0.0 && beta > 0.0 {
-                        let tr = tilt_rate.unwrap_or_default();
                         let rate = (v.vertical * cphi + v.horizontal * sphi) * self.cos_e
                             + axial_rate
-                            + lever * (tr.vertical * cphi + tr.horizontal * sphi);
+                            + lever * (tilt_rate.vertical * cphi + tilt_rate.horizontal * sphi);
                         let qe = (r.outer + beta * r.stiffness * rate).max(0.0);
                         let qi = (self.law.a * qe - self.law.b * f_rad).max(0.0);
                         r = RollerLoad {

@@ -434,6 +434,40 @@ pub fn read(path: &Path, diameter_mm: Option<f64>) -> Result<MeasuredWheels, Err
     parse(&text, path, sha256, diameter_mm)
 }
 
+/// The one header column out of `allowed` (e.g. the position columns): an error at the header
+/// when there is none (listing the file's columns) or more than one (`both`).
+fn one_column(
+    ctx: &Ctx<'_>,
+    hline: usize,
+    names: &[String],
+    allowed: &[&str],
+    what: &str,
+    both: &str,
+) -> Result<usize, Error> {
+    let cols: Vec<usize> = (0..names.len())
+        .filter(|&i| allowed.contains(&names[i].as_str()))
+        .collect();
+    match cols.as_slice() {
+        [i] => Ok(*i),
+        [] => Err(ctx
+            .err(
+                hline,
+                1,
+                format!(
+                    "no {what} column; give one of {} (the file has: {})",
+                    allowed.join(", "),
+                    names.join(", ")
+                ),
+            )
+            .into()),
+        [_, j, ..] => Err(ctx
+            .err(hline, j + 1, both)
+            .field("header")
+            .value(&names[*j])
+            .into()),
+    }
+}
+
 /// Parse measured-wheel CSV `text` read from `path` (see [`read`]).
 pub fn parse(
     text: &str,
@@ -542,36 +576,14 @@ pub fn parse(
         }
     }
     let diameter = file_diameter.or(diameter_mm);
-    let pos_cols: Vec<usize> = (0..names.len())
-        .filter(|&i| POSITION_COLUMNS.contains(&names[i].as_str()))
-        .collect();
-    let pos_col = match pos_cols.as_slice() {
-        [i] => *i,
-        [] => {
-            return Err(ctx
-                .err(
-                    hline,
-                    1,
-                    format!(
-                        "no position column; give one of {} (the file has: {})",
-                        POSITION_COLUMNS.join(", "),
-                        names.join(", ")
-                    ),
-                )
-                .into())
-        }
-        [_, j, ..] => {
-            return Err(ctx
-                .err(
-                    hline,
-                    j + 1,
-                    "give one position column: angle_deg or arc_mm, not both",
-                )
-                .field("header")
-                .value(&names[*j])
-                .into())
-        }
-    };
+    let pos_col = one_column(
+        &ctx,
+        hline,
+        &names,
+        &POSITION_COLUMNS,
+        "position",
+        "give one position column: angle_deg or arc_mm, not both",
+    )?;
     let position_unit = if names[pos_col] == "angle_deg" {
         PositionUnit::AngleDeg
     } else {
@@ -705,36 +717,14 @@ pub fn parse(
     if long {
         let wheel_col = names.iter().position(|n| n == "wheel").expect("long");
         let track_col = names.iter().position(|n| n == "track");
-        let dev_cols: Vec<usize> = (0..names.len())
-            .filter(|&i| DEVIATION_COLUMNS.contains(&names[i].as_str()))
-            .collect();
-        let dev_col = match dev_cols.as_slice() {
-            [i] => *i,
-            [] => {
-                return Err(ctx
-                    .err(
-                        hline,
-                        1,
-                        format!(
-                            "no deviation column; give one of {} (the file has: {})",
-                            DEVIATION_COLUMNS.join(", "),
-                            names.join(", ")
-                        ),
-                    )
-                    .into())
-            }
-            [_, j, ..] => {
-                return Err(ctx
-                    .err(
-                        hline,
-                        j + 1,
-                        "give one deviation column: deviation_um or deviation_mm, not both",
-                    )
-                    .field("header")
-                    .value(&names[*j])
-                    .into())
-            }
-        };
+        let dev_col = one_column(
+            &ctx,
+            hline,
+            &names,
+            &DEVIATION_COLUMNS,
+            "deviation",
+            "give one deviation column: deviation_um or deviation_mm, not both",
+        )?;
         for (i, n) in names.iter().enumerate() {
             if i != wheel_col && i != pos_col && i != dev_col && Some(i) != track_col {
                 return Err(ctx
