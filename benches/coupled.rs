@@ -52,6 +52,39 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+    // The track windows' own forces (the support transforms), four rails of each kind as in
+    // one force evaluation, at the static state.
+    let mut g = c.benchmark_group("track_windows");
+    let (nv, nl) = (rs.track_v.dofs(), rs.track_l.dofs());
+    let base = rs.layout.offset + rs.layout.dofs;
+    g.throughput(Throughput::Elements(4));
+    let xv: Vec<Vec<f64>> = (0..4)
+        .map(|r| x[base + r * nv..base + (r + 1) * nv].to_vec())
+        .collect();
+    let lb = base + 4 * nv;
+    let xl: Vec<Vec<f64>> = (0..4)
+        .map(|r| x[lb + r * nl..lb + (r + 1) * nl].to_vec())
+        .collect();
+    let mut fv = vec![0.0; nv];
+    let mut fl = vec![0.0; nl];
+    let zv = vec![1e-3; nv.max(nl)];
+    g.bench_function(format!("vertical_4_rails_{nv}_dofs"), |b| {
+        b.iter(|| {
+            for q in &xv {
+                rs.track_v.forces(black_box(q), &zv[..nv], &mut fv);
+            }
+            black_box(fv[0])
+        })
+    });
+    g.bench_function(format!("lateral_4_rails_{nl}_dofs"), |b| {
+        b.iter(|| {
+            for q in &xl {
+                rs.track_l.forces(black_box(q), &zv[..nl], &mut fl);
+            }
+            black_box(fl[0])
+        })
+    });
+    g.finish();
     println!("coupled_vehicle: {n} DOFs, dt = {dt:.3e} s; simulated s per wall s = (steps/s) × dt");
 }
 

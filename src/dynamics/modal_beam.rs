@@ -9,6 +9,7 @@
 //! lies below `f_max` is kept (the issue requires at least every mode up to 2 kHz).
 
 use std::f64::consts::PI;
+use wide::f64x4;
 
 /// What the beam's modes describe.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -208,10 +209,16 @@ pub struct SupportGrid {
     /// Number of odd j (1, 3, …) among j = 1..S; the folded coefficients are stored with the
     /// odd j first, then the even j ("permuted order").
     n_odd: usize,
-    /// Column-major table, `cols[p * half + s] = sin(j_p θ_s)`, p in permuted order.
+    /// Supports per column of `cols`: `half` rounded up to a multiple of [`LANES`] (the padding
+    /// rows are zero and their results are dropped).
+    half_pad: usize,
+    /// Column-major table, `cols[p * half_pad + s] = sin(j_p θ_s)`, p in permuted order.
     cols: Vec<f64>,
-    /// Row-major table, `rows[s * S + p] = sin(j_p θ_s)`.
-    rows: Vec<f64>,
+    /// The same table by blocks of [`LANES`] folded coefficients, odd j then even j, each group
+    /// padded with zeros to whole blocks: `blocks[(b * half + s) * LANES + i] = sin(j_{p(b, i)} θ_s)`.
+    blocks: Vec<f64>,
+    /// Permuted position of each block's first lane, and how many of its lanes are real.
+    block_start: Vec<(usize, usize)>,
 }
 
 /// Where each mode of a beam goes among the folded coefficients of a [`SupportGrid`].
@@ -221,6 +228,12 @@ pub struct ModeFold {
     /// at every support).
     index: Vec<usize>,
     sign: Vec<f64>,
+    /// The same map gathered by folded coefficient: the modes of permuted position p are
+    /// `gather_k[gather_start[p]..gather_start[p + 1]]` (increasing k) with signs
+    /// `gather_sign[..]`; modes with sign 0 are left out.
+    gather_start: Vec<usize>,
+    gather_k: Vec<usize>,
+    gather_sign: Vec<f64>,
 }
 
 impl SupportGrid {
@@ -230,23 +243,39 @@ impl SupportGrid {
         let s_n = supports;
         let half = s_n.div_ceil(2);
         let n_odd = s_n.div_ceil(2);
-        let mut cols = vec![0.0; s_n * half];
-        let mut rows = vec![0.0; half * s_n];
-        for p in 0..s_n {
+        let half_pad = half.next_multiple_of(LANES);
+        let table = |p: usize, s: usize| {
             let j = Self::j_of(p, n_odd);
+            let theta = PI * (s as f64 + 0.5) / s_n as f64;
+            (j as f64 * theta).sin()
+        };
+        let mut cols = vec![0.0; s_n * half_pad];
+        for p in 0..s_n {
             for s in 0..half {
-                let theta = PI * (s as f64 + 0.5) / s_n as f64;
-                let v = (j as f64 * theta).sin();
-                cols[p * half + s] = v;
-                rows[s * s_n + p] = v;
+                cols[p * half_pad + s] = table(p, s);
+            }
+        }
+        let mut blocks = Vec::new();
+        let mut block_start = Vec::new();
+        for (first, end) in [(0, n_odd), (n_odd, s_n)] {
+            for p0 in (first..end).step_by(LANES) {
+                let lanes = (end - p0).min(LANES);
+                block_start.push((p0, lanes));
+                for s in 0..half {
+                    for i in 0..LANES {
+                        blocks.push(if i < lanes { table(p0 + i, s) } else { 0.0 });
+                    }
+                }
             }
         }
         SupportGrid {
             supports,
             half,
             n_odd,
+            half_pad,
             cols,
-            rows,
+            blocks,
+            block_start,
         }
     }
 
@@ -288,42 +317,64 @@ impl SupportGrid {
             index.push(self.p_of(j));
             sign.push(if m % 2 == 0 { 1.0 } else { -1.0 });
         }
-        ModeFold { index, sign }
-    }
-
-    /// Folded coefficients (permuted order, length S) of the modal vector `q`.
-    #[inline]
-    pub fn fold(&self, f: &ModeFold, q: &[f64], out: &mut [f64]) {
-        out[..self.supports].fill(0.0);
-        for ((&p, &sg), &qk) in f.index.iter().zip(&f.sign).zip(q) {
-            if sg != 0.0 {
-                out[p] += sg * qk;
+        let mut gather_start = vec![0];
+        let (mut gather_k, mut gather_sign) = (Vec::new(), Vec::new());
+        for p in 0..self.supports {
+            for k in 0..modes {
+                if index[k] == p && sign[k] != 0.0 {
+                    gather_k.push(k);
+                    gather_sign.push(sign[k]);
+                }
             }
+            gather_start.push(gather_k.len());
+        }
+        ModeFold {
+            index,
+            sign,
+            gather_start,
+            gather_k,
+            gather_sign,
         }
     }
 
-    /// Support values of R folded vectors at once: `w[r][s] = Σ_j sin(j θ_s) q̃[r][j]`.
-    /// `q[r]` and `w[r]` have length S.
+    /// Folded coefficients (permuted order, length S) of R modal vectors `q[r]` at once,
+    /// interleaved: `out[p][r] = Σ ±q[r][k]` over the modes k that fold onto p, in increasing k.
+    ///
+    /// Gathered per coefficient, so each sum stays in a register (scattering mode by mode into
+    /// the output chains every add through memory).
     #[inline]
-    pub fn to_supports<const R: usize>(&self, q: [&[f64]; R], w: [&mut [f64]; R]) {
-        let (sn, h, no) = (self.supports, self.half, self.n_odd);
-        // Odd j: sin(j θ_{S−1−s}) = +sin(j θ_s); even j: −sin(j θ_s). Blocks of supports keep
-        // the accumulators on the stack for any window length.
-        for s0 in (0..h).step_by(BLOCK) {
-            let s1 = (s0 + BLOCK).min(h);
-            let nb = s1 - s0;
-            let mut odd = [[0.0f64; BLOCK]; R];
-            let mut even = [[0.0f64; BLOCK]; R];
-            for (p, column) in self.cols.chunks_exact(h).enumerate() {
-                let col = &column[s0..s1];
-                let acc = if p < no { &mut odd } else { &mut even };
+    pub fn fold<const R: usize>(&self, f: &ModeFold, q: [&[f64]; R], out: &mut [[f64; R]]) {
+        let n = f.index.len();
+        let q = q.map(|v| &v[..n]);
+        for (o, w) in out.iter_mut().zip(f.gather_start.windows(2)) {
+            let (ks, sg) = (&f.gather_k[w[0]..w[1]], &f.gather_sign[w[0]..w[1]]);
+            let mut acc = [0.0f64; R];
+            for (&k, &sg) in ks.iter().zip(sg) {
                 for r in 0..R {
-                    let c = q[r][p];
-                    for (a, b) in acc[r][..nb].iter_mut().zip(col) {
-                        *a += b * c;
-                    }
+                    acc[r] += sg * q[r][k];
                 }
             }
+            *o = acc;
+        }
+    }
+
+    /// Support values of R folded vectors at once: `w[r][s] = Σ_j sin(j θ_s) q̃[j][r]`, with
+    /// the folded vectors interleaved as [`SupportGrid::fold`] writes them (`q` has length S,
+    /// `w[r]` length S).
+    ///
+    /// Register-blocked: [`LANES`] supports × R vectors of accumulators live in registers while
+    /// the loop runs over the folded coefficients. Each accumulator still sums its terms in
+    /// the order p = 0, 1, …, so the result is bit-identical to the plain double loop.
+    #[inline]
+    pub fn to_supports<const R: usize>(&self, q: &[[f64; R]], w: [&mut [f64]; R]) {
+        let (sn, h, hp, no) = (self.supports, self.half, self.half_pad, self.n_odd);
+        let (q_odd, q_even) = q[..sn].split_at(no);
+        let (c_odd, c_even) = self.cols.split_at(no * hp);
+        // Odd j: sin(j θ_{S−1−s}) = +sin(j θ_s); even j: −sin(j θ_s).
+        for s0 in (0..h).step_by(LANES) {
+            let odd = column_sums(c_odd, hp, s0, q_odd);
+            let even = column_sums(c_even, hp, s0, q_even);
+            let nb = (h - s0).min(LANES);
             for r in 0..R {
                 for i in 0..nb {
                     let s = s0 + i;
@@ -339,26 +390,56 @@ impl SupportGrid {
 
     /// Folded modal forces (permuted order, length S) of R sets of support forces at once:
     /// `out[r][j] = Σ_s sin(j θ_s) f[r][s]`.
+    ///
+    /// Register-blocked over [`LANES`] folded coefficients × R; each accumulator sums over
+    /// s = 0, 1, … in order, bit-identical to the plain loop.
     #[inline]
     pub fn from_supports<const R: usize>(&self, f: [&[f64]; R], out: [&mut [f64]; R]) {
         let (sn, h, no) = (self.supports, self.half, self.n_odd);
-        for (fr, or) in f.into_iter().zip(out) {
-            let or = &mut or[..sn];
-            or.fill(0.0);
-            for s in 0..h {
-                let mirror = sn - 1 - s;
-                let (plus, minus) = if mirror != s {
-                    (fr[s] + fr[mirror], fr[s] - fr[mirror])
-                } else {
-                    (fr[s], fr[s])
-                };
-                let row = &self.rows[s * sn..(s + 1) * sn];
-                for (o, b) in or[..no].iter_mut().zip(&row[..no]) {
-                    *o += b * plus;
+        // The mirrored supports' sums (odd j) and differences (even j).
+        let mirrored = |r: usize, s: usize| {
+            let mirror = sn - 1 - s;
+            if mirror != s {
+                (f[r][s] + f[r][mirror], f[r][s] - f[r][mirror])
+            } else {
+                (f[r][s], f[r][s])
+            }
+        };
+        if h > MIRROR_CHUNK {
+            // Windows beyond 2 × MIRROR_CHUNK supports: the plain loop (same sums, same order).
+            for r in 0..R {
+                out[r][..sn].fill(0.0);
+                for s in 0..h {
+                    let (plus, minus) = mirrored(r, s);
+                    for (b, &(p0, lanes)) in self.block_start.iter().enumerate() {
+                        let v = if p0 < no { plus } else { minus };
+                        let t = &self.blocks[(b * h + s) * LANES..];
+                        for i in 0..lanes {
+                            out[r][p0 + i] += t[i] * v;
+                        }
+                    }
                 }
-                for (o, b) in or[no..].iter_mut().zip(&row[no..]) {
-                    *o += b * minus;
-                }
+            }
+            return;
+        }
+        let mut plus = [[0.0f64; R]; MIRROR_CHUNK];
+        let mut minus = [[0.0f64; R]; MIRROR_CHUNK];
+        for s in 0..h {
+            for r in 0..R {
+                (plus[s][r], minus[s][r]) = mirrored(r, s);
+            }
+        }
+        let (plus, minus) = (&plus[..h], &minus[..h]);
+        for (b, &(p0, lanes)) in self.block_start.iter().enumerate() {
+            let pm = if p0 < no { plus } else { minus };
+            let acc = column_sums(
+                &self.blocks[b * h * LANES..(b + 1) * h * LANES],
+                LANES,
+                0,
+                pm,
+            );
+            for r in 0..R {
+                out[r][p0..p0 + lanes].copy_from_slice(&acc[r][..lanes]);
             }
         }
     }
@@ -372,8 +453,39 @@ impl SupportGrid {
     }
 }
 
-/// Supports per block of [`SupportGrid::to_supports`]'s stack accumulators.
-const BLOCK: usize = 32;
+/// Accumulators per row of the register-blocked support transforms (two SSE2 registers, one
+/// AVX register): with R ≤ 4 vectors the R × LANES accumulators fit the 16 vector registers.
+const LANES: usize = 4;
+
+/// Supports whose mirrored sums [`SupportGrid::from_supports`] keeps on the stack (windows of
+/// up to 2 × 64 supports take the register-blocked path).
+const MIRROR_CHUNK: usize = 64;
+
+/// `acc[r][i] = Σ_p table[p * stride + s0 + i] · x[p][r]`, p in order, for the [`LANES`] rows
+/// s0.. of a column-major table: the accumulators are returned by value so that they stay in
+/// registers (an accumulator array behind a reference is kept in memory), and `x` is
+/// interleaved so that the loop body has no bounds check between the multiply-adds (which
+/// would keep the compiler from pairing them into vector instructions).
+#[inline(always)]
+fn column_sums<const R: usize>(
+    table: &[f64],
+    stride: usize,
+    s0: usize,
+    x: &[[f64; R]],
+) -> [[f64; LANES]; R] {
+    // Explicit vectors: the compiler does not pair the scalar multiply-adds by itself. Each
+    // lane is an IEEE multiply then add (no fused multiply-add), so the result is the same to
+    // the bit as the scalar loop on every target.
+    let mut acc = [f64x4::ZERO; R];
+    for (column, c) in table.chunks_exact(stride).zip(x) {
+        let col: [f64; LANES] = column[s0..s0 + LANES].try_into().expect("LANES rows");
+        let col = f64x4::from(col);
+        for r in 0..R {
+            acc[r] += col * f64x4::splat(c[r]);
+        }
+    }
+    acc.map(|a| a.to_array())
+}
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
@@ -399,7 +511,14 @@ mod grid_tests {
     /// support counts and mode counts beyond 2S (several folds, nodes at every support).
     #[test]
     fn folded_transforms_equal_the_direct_sums() {
-        for (supports, modes) in [(41usize, 141usize), (40, 52), (7, 40), (1, 5), (70, 300)] {
+        for (supports, modes) in [
+            (41usize, 141usize),
+            (40, 52),
+            (7, 40),
+            (1, 5),
+            (70, 300),
+            (131, 400),
+        ] {
             let length = 0.65 * supports as f64;
             let beam = ModalBeam::new(BeamKind::Bending, length, 60.0, 1e6, 1.0, modes);
             assert_eq!(beam.modes(), modes);
@@ -411,10 +530,10 @@ mod grid_tests {
             let fs: Vec<f64> = (0..supports)
                 .map(|s| (s as f64 * 0.7).sin() * 1e3)
                 .collect();
-            let mut qt = vec![0.0; supports];
             let mut w = vec![0.0; supports];
-            g.fold(&fold, &q, &mut qt);
-            g.to_supports([&qt], [&mut w]);
+            let mut qt = vec![[0.0]; supports];
+            g.fold(&fold, [&q], &mut qt);
+            g.to_supports(&qt, [&mut w]);
             let mut ft = vec![0.0; supports];
             g.from_supports([&fs], [&mut ft]);
             let mut modal = vec![0.0; modes];

@@ -272,19 +272,20 @@ impl VerticalTrack {
         }
         let g = &self.grid;
         let sn = g.supports();
-        with_scratch(4 * sn, |buf| {
+        with_scratch(5 * sn, |buf| {
             let (q, w) = buf.split_at_mut(2 * sn);
-            let (qw, qwd) = q.split_at_mut(sn);
-            let (w, wd) = w.split_at_mut(sn);
-            g.fold(&self.fold, &x[..n], qw);
-            g.fold(&self.fold, &v[..n], qwd);
-            g.to_supports([qw, qwd], [w, wd]);
+            // Folded displacement and velocity, interleaved per coefficient.
+            let q = q.as_chunks_mut::<2>().0;
+            let (w, rest) = w.split_at_mut(sn);
+            let (wd, ft) = rest.split_at_mut(sn);
+            g.fold(&self.fold, [&x[..n], &v[..n]], q);
+            g.to_supports(q, [w, wd]);
             for s in 0..sn {
                 // The pad force, into w.
                 w[s] = self.chain_forces(s, w[s], wd[s], x, v, f);
             }
-            g.from_supports([w], [qw]);
-            g.unfold_sub(&self.fold, qw, &mut f[..n]);
+            g.from_supports([w], [ft]);
+            g.unfold_sub(&self.fold, ft, &mut f[..n]);
         });
     }
 

@@ -115,17 +115,17 @@ impl LateralTrack {
         let sn = g.supports();
         with_scratch(8 * sn, |buf| {
             let (q, w) = buf.split_at_mut(4 * sn);
-            let (qy, q) = q.split_at_mut(sn);
-            let (qyd, q) = q.split_at_mut(sn);
-            let (qt, qtd) = q.split_at_mut(sn);
-            g.fold(&self.fold_y, &xy[..ny], qy);
-            g.fold(&self.fold_y, &vy[..ny], qyd);
-            g.fold(&self.fold_t, &xt[..nt], qt);
-            g.fold(&self.fold_t, &vt[..nt], qtd);
+            // Folded bending and torsion coordinates, displacement and velocity interleaved.
+            let (qb, qr) = q.split_at_mut(2 * sn);
+            let (qb, qr) = (qb.as_chunks_mut::<2>().0, qr.as_chunks_mut::<2>().0);
+            g.fold(&self.fold_y, [&xy[..ny], &vy[..ny]], qb);
+            g.fold(&self.fold_t, [&xt[..nt], &vt[..nt]], qr);
             let (y, w) = w.split_at_mut(sn);
             let (yd, w) = w.split_at_mut(sn);
             let (th, thd) = w.split_at_mut(sn);
-            g.to_supports([qy, qyd, qt, qtd], [y, yd, th, thd]);
+            g.to_supports(qb, [y, yd]);
+            g.to_supports(qr, [th, thd]);
+            let (qy, qt) = q[..2 * sn].split_at_mut(sn);
             // Support forces (into y) and moments (into th), per support.
             for s in 0..sn {
                 // Fastener at the foot: force on the rail −F, moment about the shear centre
