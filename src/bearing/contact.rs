@@ -167,16 +167,19 @@ impl RollerContactLaw {
             let g1 = u9 + w9 - delta;
             let g2 = w10 - self.a * u10 + beta;
             // J = [9u⁸, 9w⁸; −10 a u⁹, 10 w⁹], det = 90 u⁸ w⁸ (w + a u) > 0.
-            let det = 90.0 * u8 * w8 * (w + self.a * u);
-            let du = -(10.0 * w9 * g1 - 9.0 * w8 * g2) / det;
-            let dw = -(9.0 * u8 * g2 + 10.0 * self.a * u9 * g1) / det;
+            let inv_det = 1.0 / (90.0 * u8 * w8 * (w + self.a * u));
+            let du = -(10.0 * w9 * g1 - 9.0 * w8 * g2) * inv_det;
+            let dw = -(9.0 * u8 * g2 + 10.0 * self.a * u9 * g1) * inv_det;
             let (un, wn) = (u + du, w + dw);
             if !(un > 0.0 && wn > 0.0) {
                 return None;
             }
             u = un;
             w = wn;
-            if du.abs() <= 1e-13 * u && dw.abs() <= 1e-13 * w {
+            // Quadratic convergence: after a step of relative size ε the error is about
+            // (9/2) ε², so a step below 1e-9 leaves ~5e-18, under rounding. (A 1e-13 test
+            // took one more iteration, about a quarter of the bearing's cost, for nothing.)
+            if du.abs() <= 1e-9 * u && dw.abs() <= 1e-9 * w {
                 break;
             }
         }

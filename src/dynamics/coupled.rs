@@ -15,6 +15,7 @@ use super::bodies::{apply, gather, point_motion};
 use super::contact::hertz_force;
 use super::excitation_input::{RailProfile, WheelProfile};
 use super::integrator::{Dynamics, ImplicitDamper};
+use super::modal_beam::{dot1, dot2};
 use super::track::VerticalTrack;
 use super::track_lateral::LateralTrack;
 use super::vehicle::{VehicleLayout, SIDE_SIGN};
@@ -204,6 +205,9 @@ pub struct CoupledModel {
     phi_v: Vec<f64>,
     phi_y: Vec<f64>,
     phi_t: Vec<f64>,
+    /// Scratch sin(kπx/L) up to the largest of the three mode counts when the vertical and
+    /// lateral rail beams have the same length (always, for one track window); empty otherwise.
+    phi_all: Vec<f64>,
     /// Set by [`Dynamics::forces`] when a bearing force is non-finite or absurd.
     bearing_fault: Option<BearingFault>,
     /// The lateral creep damper of each wheel ([bogie][axle][side] flattened), updated by every
@@ -308,6 +312,15 @@ impl CoupledModel {
             phi_v: vec![0.0; track_v.modes()],
             phi_y: vec![0.0; track_l.bending.modes()],
             phi_t: vec![0.0; track_l.torsion.modes()],
+            phi_all: {
+                let l = track_v.beam.length;
+                if track_l.bending.length == l && track_l.torsion.length == l {
+                    let n = track_v.modes().max(ny).max(nt);
+                    vec![0.0; n]
+                } else {
+                    Vec::new()
+                }
+            },
             layout,
             bearing,
             track_v,
@@ -580,21 +593,29 @@ impl Dynamics for CoupledModel {
                 let x_car = self.layout.wheelset_x(i, j);
                 let kappa = self.p.curve.curvature;
                 let y_curve = 0.5 * kappa * x_car * x_car;
-                self.track_v.beam.shapes(xw, &mut self.phi_v);
-                self.track_l.bending.shapes(xw, &mut self.phi_y);
-                self.track_l.torsion.shapes(xw, &mut self.phi_t);
+                if self.phi_all.is_empty() {
+                    self.track_v.beam.shapes(xw, &mut self.phi_v);
+                    self.track_l.bending.shapes(xw, &mut self.phi_y);
+                    self.track_l.torsion.shapes(xw, &mut self.phi_t);
+                } else {
+                    // One recurrence for the three beams of the window's length.
+                    self.track_v.beam.shapes_up_to(xw, &mut self.phi_all);
+                    let n = self.phi_v.len();
+                    self.phi_v.copy_from_slice(&self.phi_all[..n]);
+                    let n = self.phi_y.len();
+                    self.phi_y.copy_from_slice(&self.phi_all[..n]);
+                    let n = self.phi_t.len();
+                    self.phi_t.copy_from_slice(&self.phi_all[..n]);
+                }
                 let ny = self.track_l.bending.modes();
                 for (s, &side) in SIDE_SIGN.iter().enumerate() {
                     let ov = self.v_off[i][s];
                     let ol = self.l_off[i][s];
-                    let dot = |phi: &[f64], q: &[f64]| -> f64 {
-                        phi.iter().zip(q).map(|(a, b)| a * b).sum()
-                    };
-                    let w_rail = dot(&self.phi_v, &x[ov..]);
-                    let y_rail = dot(&self.phi_y, &x[ol..]);
-                    let th_rail = dot(&self.phi_t, &x[ol + ny..]);
-                    let yd_rail = dot(&self.phi_y, &v[ol..]);
-                    let thd_rail = dot(&self.phi_t, &v[ol + ny..]);
+                    // Multi-accumulator dot products (a single accumulator is one long
+                    // dependent chain of adds).
+                    let w_rail = dot1(&self.phi_v, &x[ov..]);
+                    let (y_rail, yd_rail) = dot2(&self.phi_y, &x[ol..], &v[ol..]);
+                    let (th_rail, thd_rail) = dot2(&self.phi_t, &x[ol + ny..], &v[ol + ny..]);
                     let h = self.track_l.h_head;
                     let rc = [0.0, side * geo.b, -geo.wheel_radius];
                     let uc = point_motion(&qw, &rc);

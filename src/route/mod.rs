@@ -34,8 +34,11 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// rollers (bearing file `contact_damping_s`, default 1e-5 s); 5 = flexible wheelsets (free–free
 /// Timoshenko bending modes, vehicle file `wheelset.flexible`), axle boxes that tilt on the
 /// bearing (roll and yaw, `axle_box.tilt_inertia_kg_m2`) and the bearing's moment stiffness from
-/// the roller loads (bearing file `row_spacing_mm`).
-pub const MODEL_REVISION: u32 = 5;
+/// the roller loads (bearing file `row_spacing_mm`); 6 = speed work that changes results at
+/// rounding level only: the rail mode shapes by a stride-4 recurrence, the wheel–rail dot products
+/// with four accumulators, the roller contact Newton stopping once its step is below 1e-9 (was
+/// 1e-13) with one division per iteration (this also moves the static solve's Newton path).
+pub const MODEL_REVISION: u32 = 6;
 
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {
