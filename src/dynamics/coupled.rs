@@ -438,6 +438,13 @@ impl CoupledModel {
                 shift(3, (hl - hr) / (2.0 * b));
                 for (s, sign) in SIDE_SIGN.iter().enumerate() {
                     let bx = &l.mb.bodies[l.idx.boxes[i][j][s]];
+                    // The box follows its wheelset sideways: left behind, the bearing would
+                    // start with the lateral irregularity (about a millimetre) as an axial
+                    // displacement, some 0.6 MN per box, from which Newton needed some 15
+                    // Jacobians to come back.
+                    if let Some(q) = bx.dofs[1] {
+                        x[q] += 0.5 * (yl + yr);
+                    }
                     if let Some(q) = bx.dofs[2] {
                         x[q] += rise + sign * 0.5 * (hl - hr) * l.geo.dj / b;
                     }

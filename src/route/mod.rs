@@ -37,7 +37,8 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// the roller loads (bearing file `row_spacing_mm`); 6 = speed work that changes results at
 /// rounding level only: the rail mode shapes by a stride-4 recurrence, the wheel–rail dot products
 /// with four accumulators, the roller contact Newton stopping once its step is below 1e-9 (was
-/// 1e-13) with one division per iteration (this also moves the static solve's Newton path).
+/// 1e-13) with one division per iteration, and the static solve's start with the axle boxes
+/// shifted sideways with their wheelsets (the converged equilibrium moves within its tolerance).
 pub const MODEL_REVISION: u32 = 6;
 
 /// Lower-case hex of bytes.
