@@ -496,15 +496,15 @@ impl SupportGrid {
         };
         if h > MIRROR_CHUNK {
             // Windows beyond 2 × MIRROR_CHUNK supports: the plain loop (same sums, same order).
-            for r in 0..R {
-                out[r][..sn].fill(0.0);
+            for (r, or) in out.into_iter().enumerate() {
+                or[..sn].fill(0.0);
                 for s in 0..h {
                     let (plus, minus) = mirrored(r, s);
                     for (b, &(p0, lanes)) in self.block_start.iter().enumerate() {
                         let v = if p0 < no { plus } else { minus };
                         let t = &self.blocks[(b * h + s) * LANES..];
                         for i in 0..lanes {
-                            out[r][p0 + i] += t[i] * v;
+                            or[p0 + i] += t[i] * v;
                         }
                     }
                 }
