@@ -205,8 +205,8 @@ pub struct CoupledModel {
     phi_v: Vec<f64>,
     phi_y: Vec<f64>,
     phi_t: Vec<f64>,
-    /// Scratch sin(kπx/L) up to the largest of the three mode counts when the vertical and
-    /// lateral rail beams have the same length (always, for one track window); empty otherwise.
+    /// Scratch sin(kπx/L) up to the largest of the three mode counts: the vertical and lateral
+    /// rail beams span the same window, so one recurrence gives all three shapes.
     phi_all: Vec<f64>,
     /// Set by [`Dynamics::forces`] when a bearing force is non-finite or absurd.
     bearing_fault: Option<BearingFault>,
@@ -255,6 +255,13 @@ impl CoupledModel {
             mass.extend(track_l.masses());
         }
         debug_assert_eq!(mass.len(), next);
+        // One window for the vertical and lateral rails: the window shifts and the shared mode
+        // shape evaluation rely on it.
+        assert!(
+            track_l.bending.length == track_v.length()
+                && track_l.torsion.length == track_v.length(),
+            "vertical and lateral track windows of different lengths"
+        );
         // Each bogie's window starts with its trailing wheelset `back_margin` from the start.
         let room =
             track_v.length() - p.window.front_margin - p.window.back_margin - 2.0 * layout.geo.lt;
@@ -312,15 +319,7 @@ impl CoupledModel {
             phi_v: vec![0.0; track_v.modes()],
             phi_y: vec![0.0; track_l.bending.modes()],
             phi_t: vec![0.0; track_l.torsion.modes()],
-            phi_all: {
-                let l = track_v.beam.length;
-                if track_l.bending.length == l && track_l.torsion.length == l {
-                    let n = track_v.modes().max(ny).max(nt);
-                    vec![0.0; n]
-                } else {
-                    Vec::new()
-                }
-            },
+            phi_all: vec![0.0; track_v.modes().max(ny).max(nt)],
             layout,
             bearing,
             track_v,
@@ -440,8 +439,8 @@ impl CoupledModel {
                     let bx = &l.mb.bodies[l.idx.boxes[i][j][s]];
                     // The box follows its wheelset sideways: left behind, the bearing would
                     // start with the lateral irregularity (about a millimetre) as an axial
-                    // displacement, some 0.6 MN per box, from which Newton needed some 15
-                    // Jacobians to come back.
+                    // displacement, some 0.6 MN per box (`paper-track`: 22 Jacobians to come
+                    // back, against 5 from here).
                     if let Some(q) = bx.dofs[1] {
                         x[q] += 0.5 * (yl + yr);
                     }
@@ -600,19 +599,11 @@ impl Dynamics for CoupledModel {
                 let x_car = self.layout.wheelset_x(i, j);
                 let kappa = self.p.curve.curvature;
                 let y_curve = 0.5 * kappa * x_car * x_car;
-                if self.phi_all.is_empty() {
-                    self.track_v.beam.shapes(xw, &mut self.phi_v);
-                    self.track_l.bending.shapes(xw, &mut self.phi_y);
-                    self.track_l.torsion.shapes(xw, &mut self.phi_t);
-                } else {
-                    // One recurrence for the three beams of the window's length.
-                    self.track_v.beam.shapes_up_to(xw, &mut self.phi_all);
-                    let n = self.phi_v.len();
-                    self.phi_v.copy_from_slice(&self.phi_all[..n]);
-                    let n = self.phi_y.len();
-                    self.phi_y.copy_from_slice(&self.phi_all[..n]);
-                    let n = self.phi_t.len();
-                    self.phi_t.copy_from_slice(&self.phi_all[..n]);
+                // One recurrence for the three beams of the window's length.
+                self.track_v.beam.shapes_up_to(xw, &mut self.phi_all);
+                for phi in [&mut self.phi_v, &mut self.phi_y, &mut self.phi_t] {
+                    let n = phi.len();
+                    phi.copy_from_slice(&self.phi_all[..n]);
                 }
                 let ny = self.track_l.bending.modes();
                 for (s, &side) in SIDE_SIGN.iter().enumerate() {
