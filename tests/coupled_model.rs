@@ -243,3 +243,57 @@ fn a_7000_m_curve_with_cant_deficiency_loads_every_bearing_axially_by_the_latera
         "cant deficiency loads the outer (right) side: {outer} of {fv}"
     );
 }
+
+/// The static Jacobian with the rail windows as linear parts (16 projection differences
+/// instead of 1264 columns) against the column-by-column Jacobian at the static state of the
+/// paper's model with creep, and the condensed solve against the dense LU.
+#[test]
+fn structured_static_jacobian_matches_the_column_differences_of_the_coupled_model() {
+    use axlelife::dynamics::static_jacobian::{CondensedParts, StaticJacobian};
+    let (mut m, v) = model_with_creep(250.0 / 3.6);
+    let n = m.dofs();
+    let x0 = m.initial_guess(&v);
+    let p0 = m.layout.bearing_borne_mass() / 8.0 * 9.80665;
+    let mut x = static_equilibrium(&mut m, x0, 1e-6 * p0).unwrap();
+    let parts = m.static_linear_parts();
+    assert_eq!(parts.len(), 4);
+    assert!(parts.iter().all(|p| p.directions.len() == 4));
+    let mut f = vec![0.0; n];
+    m.forces(0.0, &x, &vec![0.0; n], &mut f);
+    let structured = StaticJacobian::new(&mut m, &mut x, &f, &parts);
+    assert_eq!(structured.border.len(), n - 4 * parts[0].dofs.len());
+    let js = structured.dense(&parts);
+    // The rail columns against central differences with a 1e-10 step (rail modal coordinates
+    // and chain displacements are 1e-7..1e-4 m; force rounding ~1e-10 N gives ~1 N/m, the
+    // curvature of the Hertz law over 1e-10 m ~1e-6 relative): entries within 1e-4 of the
+    // column's largest entry. A missed dependence would be off by O(1). (The vehicle columns
+    // are differenced the same way in both and need no check.)
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    let zero = vec![0.0; n];
+    for c in parts.iter().flat_map(|p| p.dofs.iter().copied()) {
+        let keep = x[c];
+        let h = 1e-10;
+        x[c] = keep + h;
+        m.forces(0.0, &x, &zero, &mut fp);
+        x[c] = keep - h;
+        m.forces(0.0, &x, &zero, &mut fm);
+        x[c] = keep;
+        let reference: Vec<f64> = (0..n).map(|r| (fp[r] - fm[r]) / (2.0 * h)).collect();
+        let scale = reference.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let err = (0..n)
+            .map(|r| (reference[r] - js[(r, c)]).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            err <= 1e-4 * scale,
+            "column {c} ({}): {err} of {scale}",
+            m.dof_name(c)
+        );
+    }
+    let cp = CondensedParts::new(n, &parts).expect("the rail windows hold as parts");
+    let fac = cp.factorise(&structured).expect("factorises");
+    let r = nalgebra::DVector::from_fn(n, |i, _| f[i] + (i as f64).sin());
+    let a = cp.solve(&fac, &r).unwrap();
+    let b = js.lu().solve(&r).unwrap();
+    let err = (&a - &b).amax();
+    assert!(err <= 1e-8 * b.amax(), "{err} of {}", b.amax());
+}

@@ -14,7 +14,7 @@ use super::axlebox::journal_load;
 use super::bodies::{apply, gather, point_motion};
 use super::contact::hertz_force;
 use super::excitation_input::{RailProfile, WheelProfile};
-use super::integrator::{Dynamics, ImplicitDamper};
+use super::integrator::{Dynamics, ImplicitDamper, LinearPart};
 use super::modal_beam::{dot1, dot2};
 use super::track::VerticalTrack;
 use super::track_lateral::LateralTrack;
@@ -704,6 +704,72 @@ impl Dynamics for CoupledModel {
             for s in 0..2 {
                 let (v, l) = (self.v_off[i][s], self.l_off[i][s]);
                 out.push((v..v + nv).chain(l..l + nl).collect());
+            }
+        }
+        out
+    }
+
+    /// Each rail window of [`Dynamics::static_blocks`] (same coordinate order): its own forces
+    /// are linear (modal stiffness, pads, slab, fasteners, roll pads), and the wheels see it only
+    /// through the rail-head displacement under each of its two wheels — vertical φ_vᵀq and
+    /// lateral (φ_y − h φ_t)ᵀq, the combinations `forces` reads.
+    fn static_linear_parts(&mut self) -> Vec<LinearPart> {
+        let nv = self.track_v.dofs();
+        let nl = self.track_l.dofs();
+        // J_lin of one rail of each kind, column by column from the track's own forces.
+        fn column_jacobian(
+            n: usize,
+            forces: impl Fn(&[f64], &[f64], &mut [f64]),
+        ) -> nalgebra::DMatrix<f64> {
+            let zero = vec![0.0; n];
+            let mut f0 = vec![0.0; n];
+            forces(&zero, &zero, &mut f0);
+            let mut e = vec![0.0; n];
+            let mut fc = vec![0.0; n];
+            let mut j = nalgebra::DMatrix::<f64>::zeros(n, n);
+            for c in 0..n {
+                e[c] = 1.0;
+                forces(&e, &zero, &mut fc);
+                e[c] = 0.0;
+                for r in 0..n {
+                    j[(r, c)] = fc[r] - f0[r];
+                }
+            }
+            j
+        }
+        let jv = column_jacobian(nv, |x, v, f| self.track_v.forces(x, v, f));
+        let jl = column_jacobian(nl, |x, v, f| self.track_l.forces(x, v, f));
+        let mut jacobian = nalgebra::DMatrix::<f64>::zeros(nv + nl, nv + nl);
+        jacobian.view_mut((0, 0), (nv, nv)).copy_from(&jv);
+        jacobian.view_mut((nv, nv), (nl, nl)).copy_from(&jl);
+        let (ny, h) = (self.track_l.bending.modes(), self.track_l.h_head);
+        let mut out = Vec::with_capacity(4);
+        for i in 0..2 {
+            let mut directions = Vec::with_capacity(4);
+            for j in 0..2 {
+                let xw = self.wheel_window_x(i, j, 0.0);
+                self.track_v.beam.shapes_up_to(xw, &mut self.phi_all);
+                let mut dv = vec![0.0; nv + nl];
+                let n_v = self.phi_v.len();
+                dv[..n_v].copy_from_slice(&self.phi_all[..n_v]);
+                let mut dl = vec![0.0; nv + nl];
+                dl[nv..nv + ny].copy_from_slice(&self.phi_all[..ny]);
+                for (d, p) in dl[nv + ny..]
+                    .iter_mut()
+                    .zip(&self.phi_all[..self.phi_t.len()])
+                {
+                    *d = -h * p;
+                }
+                directions.push(dv);
+                directions.push(dl);
+            }
+            for s in 0..2 {
+                let (v, l) = (self.v_off[i][s], self.l_off[i][s]);
+                out.push(LinearPart {
+                    dofs: (v..v + nv).chain(l..l + nl).collect(),
+                    jacobian: jacobian.clone(),
+                    directions: directions.clone(),
+                });
             }
         }
         out

@@ -32,6 +32,8 @@
 //! dampers applied in sequence stay stable. Accuracy: first order along the damper direction
 //! (a W-method with the exact Jacobian there), second order elsewhere.
 
+pub use super::static_jacobian::LinearPart;
+use super::static_jacobian::{CondensedFactors, CondensedParts, StaticJacobian};
 use crate::error::Error;
 
 /// A velocity-proportional coupling f = −c g (gᵀv) that the integrator treats linearly
@@ -162,6 +164,17 @@ pub trait Dynamics {
     /// checks the claim on every Jacobian and factorises densely when it does not hold.
     /// Default: none.
     fn static_blocks(&self) -> Vec<Vec<usize>> {
+        Vec::new()
+    }
+    /// Coordinate sets on which the forces at time 0 and zero velocity depend linearly through
+    /// a constant stiffness acting on the set's own rows, and otherwise only through a few scalar
+    /// projections dᵀq of the set's coordinates: a rail window, whose own forces are −K q and
+    /// which meets the wheels only through the rail-head displacements under them.
+    /// [`StaticJacobian`] then gets the set's columns from one force evaluation per projection
+    /// instead of one per coordinate, and [`static_equilibrium`] condenses the sets onto their
+    /// projections (see [`super::static_jacobian`]). Default: none (every column by finite
+    /// differences).
+    fn static_linear_parts(&mut self) -> Vec<LinearPart> {
         Vec::new()
     }
 }
@@ -350,8 +363,10 @@ impl Zhai {
 }
 
 /// Static equilibrium: positions at which all forces vanish with zero velocity, by Newton's
-/// method with a finite-difference Jacobian, factorised by block elimination when the system
-/// declares [`Dynamics::static_blocks`] (densely otherwise). A factorisation is reused for the
+/// method with a finite-difference Jacobian ([`StaticJacobian`]: the columns of the system's
+/// [`Dynamics::static_linear_parts`] from one difference per projection), factorised with those
+/// parts condensed onto their projections when they hold, else by block elimination when the
+/// system declares [`Dynamics::static_blocks`], else densely. A factorisation is reused for the
 /// following iterations (chord steps, one force evaluation each) as long as each step reduces
 /// the residual at least fourfold; otherwise, or when its step finds no decrease, the Jacobian
 /// is rebuilt. The converged state meets the same tolerance either way.
@@ -360,7 +375,7 @@ pub fn static_equilibrium<S: Dynamics>(
     x0: Vec<f64>,
     tol_force: f64,
 ) -> Result<Vec<f64>, Error> {
-    use nalgebra::{DMatrix, DVector};
+    use nalgebra::DVector;
     let n = sys.dofs();
     let zero = vec![0.0; n];
     let mut x = x0;
@@ -373,6 +388,8 @@ pub fn static_equilibrium<S: Dynamics>(
     let mut no_decrease = 0;
     let mut history: Vec<f64> = Vec::new();
     let blocks = sys.static_blocks();
+    let parts = sys.static_linear_parts();
+    let condensed = CondensedParts::new(n, &parts);
     let blocked = (!blocks.is_empty()).then(|| BlockArrow::new(n, blocks));
     let mut fact: Option<Factorization> = None;
     let mut prev_res = f64::INFINITY;
@@ -392,27 +409,26 @@ pub fn static_equilibrium<S: Dynamics>(
             if no_decrease >= 3 || (k >= 10 && res > 0.5 * history[k - 10]) {
                 break;
             }
-            let mut j = DMatrix::<f64>::zeros(n, n);
-            for c in 0..n {
-                let h = 1e-9 * x[c].abs().max(1e-6);
-                let keep = x[c];
-                x[c] = keep + h;
-                sys.forces(0.0, &x, &zero, &mut fp);
-                x[c] = keep;
-                for r in 0..n {
-                    j[(r, c)] = (fp[r] - f[r]) / h;
+            let sj = StaticJacobian::new(sys, &mut x, &f, &parts);
+            fact = Some(match condensed.as_ref().and_then(|c| c.factorise(&sj)) {
+                Some(cf) => Factorization::Condensed(cf),
+                None => {
+                    let j = sj.dense(&parts);
+                    match &blocked {
+                        Some(b) if b.holds_for(&j) => match b.factorise(&j) {
+                            Some(bf) => Factorization::Blocks(bf),
+                            None => Factorization::Dense(j.lu()),
+                        },
+                        _ => Factorization::Dense(j.lu()),
+                    }
                 }
-            }
-            fact = Some(match &blocked {
-                Some(b) if b.holds_for(&j) => match b.factorise(&j) {
-                    Some(bf) => Factorization::Blocks(bf),
-                    None => Factorization::Dense(j.lu()),
-                },
-                _ => Factorization::Dense(j.lu()),
             });
         }
         let rhs = DVector::from_iterator(n, f.iter().map(|v| -v));
-        let Some(dx) = fact.as_ref().and_then(|fa| fa.solve(&rhs)) else {
+        let Some(dx) = fact
+            .as_ref()
+            .and_then(|fa| fa.solve(&rhs, condensed.as_ref()))
+        else {
             if !fresh {
                 // An older factorisation failed here: rebuild at this state.
                 fact = None;
@@ -486,13 +502,20 @@ pub fn static_equilibrium<S: Dynamics>(
 enum Factorization {
     Dense(nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>),
     Blocks(BlockFactors),
+    /// The linear parts condensed onto their projections (with the parts' constant factors).
+    Condensed(CondensedFactors),
 }
 
 impl Factorization {
-    fn solve(&self, r: &nalgebra::DVector<f64>) -> Option<nalgebra::DVector<f64>> {
+    fn solve(
+        &self,
+        r: &nalgebra::DVector<f64>,
+        parts: Option<&CondensedParts>,
+    ) -> Option<nalgebra::DVector<f64>> {
         let x = match self {
             Factorization::Dense(lu) => lu.solve(r)?,
             Factorization::Blocks(b) => b.solve(r)?,
+            Factorization::Condensed(c) => parts?.solve(c, r)?,
         };
         x.iter().all(|v| v.is_finite()).then_some(x)
     }
@@ -846,6 +869,19 @@ impl<S: Dynamics> Dynamics for Restrained<'_, S> {
     }
     fn dof_name(&self, i: usize) -> String {
         self.inner.dof_name(i)
+    }
+    /// The inner system's parts, as long as no held coordinate is in one (the restraint's
+    /// stiffness would then be part of L).
+    fn static_linear_parts(&mut self) -> Vec<LinearPart> {
+        let parts = self.inner.static_linear_parts();
+        if parts
+            .iter()
+            .any(|p| p.dofs.iter().any(|i| self.held.contains(i)))
+        {
+            Vec::new()
+        } else {
+            parts
+        }
     }
     fn fault(&self) -> Option<(String, String)> {
         self.inner.fault()

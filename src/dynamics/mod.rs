@@ -16,6 +16,7 @@ pub mod modal_beam;
 pub mod observers;
 pub mod receptance;
 pub mod simulate;
+pub mod static_jacobian;
 pub mod track;
 pub mod track_lateral;
 pub mod vehicle;

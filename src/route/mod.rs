@@ -38,8 +38,11 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// rounding level only: the rail mode shapes by a stride-4 recurrence, the wheel–rail dot products
 /// with four accumulators, the roller contact Newton stopping once its step is below 1e-9 (was
 /// 1e-13) with one division per iteration, and the static solve's start with the axle boxes
-/// shifted sideways with their wheelsets (the converged equilibrium moves within its tolerance).
-pub const MODEL_REVISION: u32 = 6;
+/// shifted sideways with their wheelsets (the converged equilibrium moves within its tolerance);
+/// 7 = the static solve's Jacobian takes the rail windows' columns from their linear stiffness
+/// and one difference per wheel–rail projection, and condenses the windows onto those
+/// projections (`dynamics::static_jacobian`): same equilibrium within its tolerance, 7× faster.
+pub const MODEL_REVISION: u32 = 7;
 
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {
