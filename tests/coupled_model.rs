@@ -294,6 +294,10 @@ fn structured_static_jacobian_matches_the_column_differences_of_the_coupled_mode
     let r = nalgebra::DVector::from_fn(n, |i, _| f[i] + (i as f64).sin());
     let a = cp.solve(&fac, &r).unwrap();
     let b = js.lu().solve(&r).unwrap();
+    // Two exact solves of the same matrix, in different orders of elimination: they differ by
+    // rounding times the condition number (stiffnesses from ~1e3 N/m on the car body to ~1e9
+    // N/m at the contacts, so ~1e6 × 1e-16); 1e-8 of the solution leaves room and would still
+    // catch a wrong Woodbury or Schur term, which is off by O(1).
     let err = (&a - &b).amax();
     assert!(err <= 1e-8 * b.amax(), "{err} of {}", b.amax());
 }

@@ -743,6 +743,8 @@ impl Dynamics for CoupledModel {
         jacobian.view_mut((0, 0), (nv, nv)).copy_from(&jv);
         jacobian.view_mut((nv, nv), (nl, nl)).copy_from(&jl);
         let (ny, h) = (self.track_l.bending.modes(), self.track_l.h_head);
+        // The windows' coordinates in the order of `static_blocks` (bogie-major, then side).
+        let mut blocks = self.static_blocks().into_iter();
         let mut out = Vec::with_capacity(4);
         for i in 0..2 {
             let mut directions = Vec::with_capacity(4);
@@ -763,10 +765,9 @@ impl Dynamics for CoupledModel {
                 directions.push(dv);
                 directions.push(dl);
             }
-            for s in 0..2 {
-                let (v, l) = (self.v_off[i][s], self.l_off[i][s]);
+            for _side in 0..2 {
                 out.push(LinearPart {
-                    dofs: (v..v + nv).chain(l..l + nl).collect(),
+                    dofs: blocks.next().expect("one block per bogie window and rail"),
                     jacobian: jacobian.clone(),
                     directions: directions.clone(),
                 });

@@ -28,9 +28,10 @@
 //!
 //! Per Jacobian this is O(n_p² m) per part and one LU of the border's Schur complement (71 × 71
 //! for the coupled model), instead of a dense LU of each ~300-coordinate window; L is factorised
-//! once per static solve, by its connected components (a window's vertical and lateral rails). Exactness is
-//! tested against the dense finite-difference Jacobian and the dense LU (`tests` below and
-//! `tests/coupled_model.rs`). A system whose parts do not hold (a part's contact columns reaching
+//! once per static solve, by its connected components (a window's vertical and lateral rails).
+//! Tested against a toy system's analytic Jacobian and the dense LU (`tests` below) and, on the
+//! coupled model, every rail column against central differences and the condensed solve against
+//! the dense LU (`tests/coupled_model.rs`). A system whose parts do not hold (a part's contact columns reaching
 //! another part's rows, or a singular L) is factorised densely from the same Jacobian.
 
 use super::integrator::Dynamics;
@@ -221,13 +222,11 @@ impl CondensedParts {
                 }
             };
             let (_, f, lut) = &distinct[slot];
+            // (ComponentLu::solve refuses non-finite results.)
             let p = match lut {
                 Some(t) => t.solve(&d)?,
                 None => factors[*f].solve(&d)?,
             };
-            if !p.iter().all(|v| v.is_finite()) {
-                return None;
-            }
             out.push(PartBasis {
                 dofs: part.dofs.clone(),
                 d,
@@ -528,6 +527,8 @@ mod tests {
         let r = DVector::from_fn(12, |i, _| (i as f64 + 1.0).cos());
         let a = cp.solve(&fac, &r).unwrap();
         let b = js.lu().solve(&r).unwrap();
+        // Two exact solves of the same 12 × 12 matrix (condition number ~1e2): they differ by
+        // rounding, ~1e-14 of the solution; 1e-10 leaves room without hiding a wrong formula.
         assert!((&a - &b).amax() < 1e-10 * b.amax(), "{a} vs {b}");
     }
 
