@@ -266,8 +266,9 @@ fn every_roller_satisfies_its_force_balance() {
             .zip(&s.evaluation.angles[row])
         {
             let f_rad = fc - g.roller_mass * 9.80665 * phi.cos();
-            let axial = r.outer * ae.sin() - r.inner * ai.sin() - r.flange * af.sin();
-            let radial = r.outer * ae.cos() - r.inner * ai.cos() + r.flange * af.cos() - f_rad;
+            let flange = m.law.flange_load(r);
+            let axial = r.outer * ae.sin() - r.inner * ai.sin() - flange * af.sin();
+            let radial = r.outer * ae.cos() - r.inner * ai.cos() + flange * af.cos() - f_rad;
             let scale = r.outer.max(1.0);
             assert!(
                 axial.abs() < 1e-9 * scale,

@@ -42,8 +42,6 @@ pub struct RollerLoad {
     pub outer: f64,
     /// Roller–inner-raceway (cone) normal load Q_i.
     pub inner: f64,
-    /// Roller–flange (cone rib) normal load Q_f.
-    pub flange: f64,
     /// dQ_e/dδ_n, N/m (0 when the roller carries no load between the rings).
     pub stiffness: f64,
 }
@@ -56,6 +54,8 @@ pub struct RollerContactLaw {
     /// Q_i = a Q_e − b F_rad.
     pub a: f64,
     pub b: f64,
+    /// b / a (the same double as the quotient computed in place).
+    b_over_a: f64,
     a_pow: f64,
     /// a^0.1
     a_tenth: f64,
@@ -68,16 +68,28 @@ impl RollerContactLaw {
     pub fn new(g: &BearingGeometry) -> Self {
         let (ae, ai, af) = (g.alpha_outer, g.alpha_inner, g.alpha_flange);
         let a = (ae + af).sin() / (ai + af).sin();
+        let b = af.sin() / (ai + af).sin();
         RollerContactLaw {
             k: g.contact_stiffness(),
             a,
-            b: af.sin() / (ai + af).sin(),
+            b,
+            b_over_a: b / a,
             a_pow: a.powf(0.9),
             a_tenth: a.powf(0.1),
             sin_e: ae.sin(),
             sin_i: ai.sin(),
             sin_f: af.sin(),
         }
+    }
+
+    /// Roller–flange (cone rib) normal load Q_f of a roller's loads, from its balance (not
+    /// stored in [`RollerLoad`]: the dynamics never reads it, and its division per roller per
+    /// step was a measurable share of the bearing evaluation). NaN for non-finite loads.
+    pub fn flange_load(&self, r: &RollerLoad) -> f64 {
+        if r.outer.is_nan() {
+            return f64::NAN;
+        }
+        self.flange(r.outer, r.inner)
     }
 
     fn flange(&self, qe: f64, qi: f64) -> f64 {
@@ -110,32 +122,27 @@ impl RollerContactLaw {
             return self.one_ring(f_rad);
         }
         let beta = self.b * f_rad / self.k; // Q_i/K = a Q_e/K − β
-        let start = *uw;
-        *uw = [0.0; 2];
-        // The warm start when it is close (its approach within a factor 2 of δ_n); if Newton
-        // leaves the domain from there, the cold start.
-        let warm = start[0] > 0.0 && start[1] > 0.0 && {
-            let (u3, w3) = (
-                start[0] * start[0] * start[0],
-                start[1] * start[1] * start[1],
-            );
-            let s = u3 * u3 * u3 + w3 * w3 * w3;
-            s >= 0.5 * delta && s <= 2.0 * delta
-        };
-        let solved = if warm {
-            self.newton(delta, beta, start)
-        } else {
-            None
-        }
-        .or_else(|| {
-            // Exact start for F_rad = 0: w = a^0.1 u, u⁹ (1 + a^0.9) = δ.
-            let u = (delta / (1.0 + self.a_pow)).cbrt().cbrt();
-            self.newton(delta, beta, [u, u * self.a_tenth])
+                                            // The warm start when it is close (its approach within a factor 2 of δ_n); if Newton
+                                            // leaves the domain from there, the cold start.
+        let (start, warm) = self.newton_start(delta, uw);
+        let solved = self.newton(delta, beta, start).or_else(|| {
+            if warm {
+                self.newton(delta, beta, self.cold_start(delta))
+            } else {
+                None
+            }
         });
         let Some([u, w]) = solved else {
             // Near the one-ring threshold the inner contact vanishes: bracketed fallback.
             return self.loads_bracketed(delta, f_rad);
         };
+        self.finish(delta, f_rad, u, w, uw)
+    }
+
+    /// Loads from the converged (u, w), or the bracketed fallback when the cone load is not
+    /// positive; writes (u, w) into `uw` on success (it holds (0, 0) on entry).
+    #[inline]
+    fn finish(&self, delta: f64, f_rad: f64, u: f64, w: f64, uw: &mut [f64; 2]) -> RollerLoad {
         let u9 = u.powi(9);
         let qe = self.k * u9 * u;
         let qi = self.k * u9 * u * self.a - self.b * f_rad;
@@ -146,9 +153,176 @@ impl RollerContactLaw {
         RollerLoad {
             outer: qe,
             inner: qi,
-            flange: self.flange(qe, qi),
             stiffness: (10.0 / 9.0) * self.k * u / (1.0 + self.a * u / w),
         }
+    }
+
+    /// The Newton start of a roller squeezed between the rings (`delta` > 0, or NaN), as
+    /// [`RollerContactLaw::loads_warm`] picks it: the previous solution in `uw` when its
+    /// approach is within a factor 2 of δ_n, else the body-force-free solution. Clears `uw`
+    /// (the solve writes it back on success); returns the start and whether it was warm.
+    #[inline]
+    fn newton_start(&self, delta: f64, uw: &mut [f64; 2]) -> ([f64; 2], bool) {
+        let start = *uw;
+        *uw = [0.0; 2];
+        let warm = start[0] > 0.0 && start[1] > 0.0 && {
+            let (u3, w3) = (
+                start[0] * start[0] * start[0],
+                start[1] * start[1] * start[1],
+            );
+            let s = u3 * u3 * u3 + w3 * w3 * w3;
+            s >= 0.5 * delta && s <= 2.0 * delta
+        };
+        if warm {
+            (start, true)
+        } else {
+            (self.cold_start(delta), false)
+        }
+    }
+
+    /// Exact start for F_rad = 0: w = a^0.1 u, u⁹ (1 + a^0.9) = δ.
+    #[inline]
+    fn cold_start(&self, delta: f64) -> [f64; 2] {
+        let u = (delta / (1.0 + self.a_pow)).cbrt().cbrt();
+        [u, u * self.a_tenth]
+    }
+
+    /// The loads of up to four squeezed rollers, `idx` (≤ 4 indices into the per-roller
+    /// slices), from their approach, body force, β = b F_rad/K and [`Self::newton_start`]:
+    /// into `out[j]` and `uw[j]`, the same numbers to the bit as [`RollerContactLaw::loads_warm`].
+    ///
+    /// Why four at once: the scalar Newton is one chain of dependent multiplies and a division
+    /// per iteration (latency-bound); here the rollers' iterations run side by side in the
+    /// lanes of one vector ([`Self::newton4`]), each lane doing the scalar iteration's
+    /// operations in the scalar order and stopping where it stops. The rare fallbacks (a warm
+    /// start that leaves the domain: the cold start; no solution there: the bracketed solve)
+    /// are scalar, as in [`RollerContactLaw::loads_warm`]. The inputs are read from slices
+    /// written well before (a vector built from just-stored scalars stalls on store
+    /// forwarding, which cost more than the iterations).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn solve_squeezed(
+        &self,
+        idx: &[usize],
+        delta: &[f64],
+        f_rad: &[f64],
+        beta: &[f64],
+        start: &[[f64; 2]],
+        warm_used: &[bool],
+        out: &mut [RollerLoad],
+        uw: &mut [[f64; 2]],
+    ) {
+        debug_assert!(!idx.is_empty() && idx.len() <= 4);
+        // Missing lanes repeat the first roller; their results are dropped.
+        let lane = |l: usize| idx[l.min(idx.len() - 1)];
+        let gather = |v: &[f64]| [v[lane(0)], v[lane(1)], v[lane(2)], v[lane(3)]];
+        let (u0, w0) = (
+            [0, 1, 2, 3].map(|l| start[lane(l)][0]),
+            [0, 1, 2, 3].map(|l| start[lane(l)][1]),
+        );
+        let (u, w, ok) = self.newton4(gather(delta), gather(beta), u0, w0);
+        for (l, &j) in idx.iter().enumerate() {
+            let (d, f) = (delta[j], f_rad[j]);
+            let solved = if ok[l] {
+                Some([u[l], w[l]])
+            } else if warm_used[j] {
+                self.newton(d, beta[j], self.cold_start(d))
+            } else {
+                None
+            };
+            out[j] = match solved {
+                Some([u, w]) => self.finish(d, f, u, w, &mut uw[j]),
+                None => self.loads_bracketed(d, f),
+            };
+        }
+    }
+
+    /// [`RollerContactLaw::loads_warm`] of up to four rollers (`uw.len()` of them) through the
+    /// batched path of the bearing evaluation ([`Self::solve_squeezed`]), into `out`: for the
+    /// bit-identity test.
+    pub fn loads_warm4(
+        &self,
+        delta: &[f64; 4],
+        f_rad: &[f64; 4],
+        uw: &mut [[f64; 2]],
+        out: &mut [RollerLoad],
+    ) {
+        let n = uw.len();
+        let mut beta = [0.0; 4];
+        let mut start = [[0.0; 2]; 4];
+        let mut warm_used = [false; 4];
+        let mut idx = Vec::new();
+        for l in 0..n {
+            if delta[l] <= 0.0 {
+                uw[l] = [0.0; 2];
+                out[l] = self.one_ring(f_rad[l]);
+                continue;
+            }
+            beta[l] = self.b * f_rad[l] / self.k;
+            (start[l], warm_used[l]) = self.newton_start(delta[l], &mut uw[l]);
+            idx.push(l);
+        }
+        if !idx.is_empty() {
+            self.solve_squeezed(&idx, delta, f_rad, &beta, &start, &warm_used, out, uw);
+        }
+    }
+
+    /// [`RollerContactLaw::newton`] on four lanes: each lane does the scalar iteration's
+    /// operations in its order (IEEE lane-wise, no fused multiply-add) and stops at the scalar
+    /// iteration's test, so each lane's (u, w) is the scalar result to the bit. Returns
+    /// (u, w, did not leave the domain).
+    #[inline]
+    fn newton4(
+        &self,
+        delta: [f64; 4],
+        beta: [f64; 4],
+        u0: [f64; 4],
+        w0: [f64; 4],
+    ) -> ([f64; 4], [f64; 4], [bool; 4]) {
+        use wide::f64x4;
+        let (delta, beta) = (f64x4::from(delta), f64x4::from(beta));
+        let (mut u, mut w) = (f64x4::from(u0), f64x4::from(w0));
+        let mut run = f64x4::splat(f64::from_bits(u64::MAX));
+        let mut failed = f64x4::ZERO;
+        let a = f64x4::splat(self.a);
+        let zero = f64x4::ZERO;
+        let (one, nine, ten, ninety) = (
+            f64x4::splat(1.0),
+            f64x4::splat(9.0),
+            f64x4::splat(10.0),
+            f64x4::splat(90.0),
+        );
+        let ten_a = f64x4::splat(10.0 * self.a);
+        let tol = f64x4::splat(1e-9);
+        for _ in 0..30 {
+            if !run.any() {
+                break;
+            }
+            let (u2, w2) = (u * u, w * w);
+            let (u4, w4) = (u2 * u2, w2 * w2);
+            let (u8, w8) = (u4 * u4, w4 * w4);
+            let (u9, w9) = (u8 * u, w8 * w);
+            let (u10, w10) = (u9 * u, w9 * w);
+            let g1 = u9 + w9 - delta;
+            let g2 = w10 - a * u10 + beta;
+            let inv_det = one / (ninety * u8 * w8 * (w + a * u));
+            let du = -(ten * w9 * g1 - nine * w8 * g2) * inv_det;
+            let dw = -(nine * u8 * g2 + ten_a * u9 * g1) * inv_det;
+            let (un, wn) = (u + du, w + dw);
+            let inside = un.simd_gt(zero) & wn.simd_gt(zero);
+            failed |= run & !inside;
+            run &= inside;
+            u = run.select(un, u);
+            w = run.select(wn, w);
+            let done = du.abs().simd_le(tol * u) & dw.abs().simd_le(tol * w);
+            run &= !done;
+        }
+        let failed = failed.to_bitmask();
+        (
+            u.to_array(),
+            w.to_array(),
+            std::array::from_fn(|l| failed & (1 << l) == 0),
+        )
     }
 
     /// Newton on `u⁹ + w⁹ = δ_n`, `w¹⁰ = a u¹⁰ − β` from `start`; None when an iterate leaves
@@ -188,12 +362,11 @@ impl RollerContactLaw {
 
     /// The roller touches one ring only and carries no load between the rings.
     fn one_ring(&self, f_rad: f64) -> RollerLoad {
-        let qe = (self.b / self.a * f_rad).max(0.0);
+        let qe = (self.b_over_a * f_rad).max(0.0);
         let qi = (-self.b * f_rad).max(0.0);
         RollerLoad {
             outer: qe,
             inner: qi,
-            flange: self.flange(qe, qi),
             stiffness: 0.0,
         }
     }
@@ -208,7 +381,6 @@ impl RollerContactLaw {
             return RollerLoad {
                 outer: f64::NAN,
                 inner: f64::NAN,
-                flange: f64::NAN,
                 stiffness: 0.0,
             };
         }
@@ -267,7 +439,6 @@ impl RollerContactLaw {
         RollerLoad {
             outer: qe,
             inner: qi,
-            flange: self.flange(qe, qi),
             stiffness: k * (10.0 / 9.0) * t19 / dh,
         }
     }
@@ -336,6 +507,22 @@ pub struct BearingEvaluation {
     /// Per roller, the last solution (u, w) = (δ_o^(1/9), δ_i^(1/9)) of its contact law: the
     /// next evaluation's Newton start ((0, 0): none).
     warm: [Vec<[f64; 2]>; 2],
+    /// Per-roller intermediate values of one row (see [`BearingModel::evaluate_tilted`]).
+    scratch: RowScratch,
+}
+
+/// One row's per-roller values between the passes of [`BearingModel::evaluate_tilted`].
+#[derive(Debug, Clone, Default)]
+struct RowScratch {
+    cphi: Vec<f64>,
+    sphi: Vec<f64>,
+    delta: Vec<f64>,
+    f_rad: Vec<f64>,
+    beta: Vec<f64>,
+    start: Vec<[f64; 2]>,
+    warm_used: Vec<bool>,
+    /// Rollers squeezed between the rings (δ_n > 0), in roller order (the first of them).
+    squeezed: Vec<usize>,
 }
 
 impl BearingEvaluation {
@@ -350,6 +537,16 @@ impl BearingEvaluation {
             moment_on_inner: [0.0; 2],
             stiffness: [[0.0; 3]; 3],
             warm: [vec![[0.0; 2]; z], vec![[0.0; 2]; z]],
+            scratch: RowScratch {
+                cphi: vec![0.0; z],
+                sphi: vec![0.0; z],
+                delta: vec![0.0; z],
+                f_rad: vec![0.0; z],
+                beta: vec![0.0; z],
+                start: vec![[0.0; 2]; z],
+                warm_used: vec![false; z],
+                squeezed: vec![0; z],
+            },
         }
     }
 
@@ -511,29 +708,72 @@ impl BearingModel {
             let rollers = &mut out.rollers[row];
             let angles = &mut out.angles[row];
             let warm = &mut out.warm[row];
-            for j in 0..self.geometry.z {
+            let sr = &mut out.scratch;
+            let z = self.geometry.z;
+            let law = &self.law;
+            // Slices of length z up front: no bounds checks or reloads in the loops.
+            let (rollers, warm, angles) = (&mut rollers[..z], &mut warm[..z], &mut angles[..z]);
+            let (cphi_s, sphi_s) = (&mut sr.cphi[..z], &mut sr.sphi[..z]);
+            let (delta_s, f_rad_s, beta_s) =
+                (&mut sr.delta[..z], &mut sr.f_rad[..z], &mut sr.beta[..z]);
+            let (start_s, warm_used_s) = (&mut sr.start[..z], &mut sr.warm_used[..z]);
+            let (base_cos, base_sin) = (&self.base_cos[row][..z], &self.base_sin[row][..z]);
+            let squeezed = &mut sr.squeezed[..z];
+            let mut n_squeezed = 0;
+            // Pass 1: every roller's approach and body force; the unloaded ones' loads.
+            for j in 0..z {
                 // φ = cage angle + base angle, by the addition theorem (no trig per roller).
-                let (bc, bs) = (self.base_cos[row][j], self.base_sin[row][j]);
+                let (bc, bs) = (base_cos[j], base_sin[j]);
                 let cphi = cc * bc - sc * bs;
                 let sphi = sc * bc + cc * bs;
                 let delta = (d.vertical * cphi + d.horizontal * sphi) * self.cos_e
                     + axial_part
                     + lever * (tilt.vertical * cphi + tilt.horizontal * sphi);
                 let f_rad = fc - weight * cphi;
-                let mut r = self.law.loads_warm(delta, f_rad, &mut warm[j]);
+                (cphi_s[j], sphi_s[j], delta_s[j], f_rad_s[j]) = (cphi, sphi, delta, f_rad);
+                // As in `RollerContactLaw::loads_warm`: approach ≤ 0, the rings do not squeeze
+                // the roller.
+                if delta <= 0.0 {
+                    warm[j] = [0.0; 2];
+                    rollers[j] = law.one_ring(f_rad);
+                } else {
+                    beta_s[j] = law.b * f_rad / law.k;
+                    (start_s[j], warm_used_s[j]) = law.newton_start(delta, &mut warm[j]);
+                    squeezed[n_squeezed] = j;
+                    n_squeezed += 1;
+                }
+            }
+            // Pass 2: the squeezed rollers' contact laws, four at a time.
+            for idx in squeezed[..n_squeezed].chunks(4) {
+                law.solve_squeezed(
+                    idx,
+                    delta_s,
+                    f_rad_s,
+                    beta_s,
+                    start_s,
+                    warm_used_s,
+                    rollers,
+                    warm,
+                );
+            }
+            // Pass 3: contact damping and the forces on the inner ring, summed in roller order.
+            let base_angle = &self.base_angle[row][..z];
+            for j in 0..z {
+                let (cphi, sphi, f_rad) = (cphi_s[j], sphi_s[j], f_rad_s[j]);
+                let mut r = rollers[j];
                 if let Some(v) = d_dot {
                     if r.stiffness > 0.0 && beta > 0.0 {
                         let rate = (v.vertical * cphi + v.horizontal * sphi) * self.cos_e
                             + axial_rate
                             + lever * (tilt_rate.vertical * cphi + tilt_rate.horizontal * sphi);
                         let qe = (r.outer + beta * r.stiffness * rate).max(0.0);
-                        let qi = (self.law.a * qe - self.law.b * f_rad).max(0.0);
+                        let qi = (law.a * qe - law.b * f_rad).max(0.0);
                         r = RollerLoad {
                             outer: qe,
                             inner: qi,
-                            flange: self.law.flange(qe, qi),
                             stiffness: r.stiffness,
                         };
+                        rollers[j] = r;
                     }
                 }
                 // Force on the inner ring: −Q_e g + F_rad e_r.
@@ -552,8 +792,7 @@ impl BearingModel {
                         }
                     }
                 }
-                rollers[j] = r;
-                angles[j] = cage_angle[row] + self.base_angle[row][j];
+                angles[j] = cage_angle[row] + base_angle[j];
             }
         }
         out.force_on_inner = f;
@@ -561,5 +800,82 @@ impl BearingModel {
         if with_stiffness {
             out.stiffness = kmat;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{self, BearingSpec};
+
+    fn law() -> RollerContactLaw {
+        let spec = config::load::<BearingSpec>("bearing", "tbu-130x240x160")
+            .unwrap()
+            .value;
+        RollerContactLaw::new(&BearingGeometry::from_spec(&spec))
+    }
+
+    /// The four-lane contact law against the scalar one, to the bit, over approaches from
+    /// unloaded through the one-ring threshold to heavy load, body forces of both signs, warm
+    /// starts near, far and absent, and a non-finite approach: every field of every load and
+    /// every written-back warm start identical (the coupled model's results depend on it).
+    #[test]
+    fn four_lane_contact_law_equals_the_scalar_one_to_the_bit() {
+        let law = law();
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut checked = 0;
+        for case in 0..4000 {
+            let n = 1 + case % 4;
+            let mut delta = [0.0; 4];
+            let mut f_rad = [0.0; 4];
+            let mut uw = vec![[0.0; 2]; n];
+            for l in 0..n {
+                delta[l] = match case % 7 {
+                    0 => -1e-6 * next(),
+                    1 => 1e-9 * next(),
+                    2 => f64::NAN,
+                    _ => 1e-7 * (1.0 + 600.0 * next() * next()),
+                };
+                if case % 11 == 3 {
+                    delta[l] = 0.0;
+                }
+                f_rad[l] = 400.0 * (next() - 0.3);
+                // Warm starts: none, a nearby solution, or one far off.
+                let base = law.loads_warm(delta[l].abs().max(1e-8), f_rad[l], &mut uw[l]);
+                let _ = base;
+                match case % 3 {
+                    0 => uw[l] = [0.0; 2],
+                    1 => {}
+                    _ => uw[l] = [uw[l][0] * (0.5 + next()), uw[l][1] * (0.5 + next())],
+                }
+                if case % 13 == 5 {
+                    uw[l] = [1e-3, 1e-9];
+                }
+            }
+            let mut scalar_uw = uw.clone();
+            let scalar: Vec<RollerLoad> = (0..n)
+                .map(|l| law.loads_warm(delta[l], f_rad[l], &mut scalar_uw[l]))
+                .collect();
+            let mut out = [RollerLoad::default(); 4];
+            law.loads_warm4(&delta, &f_rad, &mut uw, &mut out[..n]);
+            for l in 0..n {
+                let (a, b) = (scalar[l], out[l]);
+                let bits = |r: RollerLoad| [r.outer, r.inner, r.stiffness].map(|v| v.to_bits());
+                assert_eq!(bits(a), bits(b), "case {case} lane {l}: {a:?} vs {b:?}");
+                assert_eq!(
+                    scalar_uw[l].map(f64::to_bits),
+                    uw[l].map(f64::to_bits),
+                    "case {case} lane {l}: warm start"
+                );
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 10000);
     }
 }

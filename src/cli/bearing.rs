@@ -173,7 +173,7 @@ pub fn run(a: BearingArgs) -> crate::Result<u8> {
                     angle_deg: wrap_deg(ev.angles[row][j].to_degrees()),
                     outer_load_n: r.outer,
                     inner_load_n: r.inner,
-                    flange_load_n: r.flange,
+                    flange_load_n: model.law.flange_load(&r),
                 }
             })
             .collect();
