@@ -72,6 +72,73 @@ impl ImplicitDamper {
         s + (acc[0] + acc[1]) + (acc[2] + acc[3])
     }
 
+    /// (gᵀ a, gᵀ b) in one pass over the block, each summed exactly as [`Self::dot`] sums it.
+    #[inline]
+    fn dot_pair(&self, a: &[f64], b: &[f64]) -> (f64, f64) {
+        let mut sa: f64 = self.head.iter().map(|&(i, g)| g * a[i]).sum();
+        let mut sb: f64 = self.head.iter().map(|&(i, g)| g * b[i]).sum();
+        let o = self.block_start;
+        let n = self.block.len();
+        let (ba, bb) = (&a[o..o + n], &b[o..o + n]);
+        let (mut acc_a, mut acc_b) = ([0.0; 4], [0.0; 4]);
+        let mut cg = self.block.chunks_exact(4);
+        let (mut ca, mut cb) = (ba.chunks_exact(4), bb.chunks_exact(4));
+        for ((g, x), y) in (&mut cg).zip(&mut ca).zip(&mut cb) {
+            for k in 0..4 {
+                acc_a[k] += g[k] * x[k];
+                acc_b[k] += g[k] * y[k];
+            }
+        }
+        for ((g, x), y) in cg
+            .remainder()
+            .iter()
+            .zip(ca.remainder())
+            .zip(cb.remainder())
+        {
+            sa += g * x;
+            sb += g * y;
+        }
+        (
+            sa + (acc_a[0] + acc_a[1]) + (acc_a[2] + acc_a[3]),
+            sb + (acc_b[0] + acc_b[1]) + (acc_b[2] + acc_b[3]),
+        )
+    }
+
+    /// [`Self::apply_inverse`] on `a` and on `b` in one pass over the block: the same numbers
+    /// (the two updates are independent).
+    #[inline]
+    fn apply_inverse_pair(
+        &self,
+        dt: f64,
+        inv_m: &[f64],
+        g_minv_g: f64,
+        a: &mut [f64],
+        b: &mut [f64],
+    ) {
+        let hc = dt * self.c;
+        if hc <= 0.0 {
+            return;
+        }
+        let (da, db) = self.dot_pair(a, b);
+        let sa = da * hc / (1.0 + hc * g_minv_g);
+        let sb = db * hc / (1.0 + hc * g_minv_g);
+        for &(i, g) in &self.head {
+            a[i] -= sa * g * inv_m[i];
+            b[i] -= sb * g * inv_m[i];
+        }
+        let o = self.block_start;
+        let n = self.block.len();
+        for (((x, y), g), im) in a[o..o + n]
+            .iter_mut()
+            .zip(b[o..o + n].iter_mut())
+            .zip(&self.block)
+            .zip(&inv_m[o..o + n])
+        {
+            *x -= sa * g * im;
+            *y -= sb * g * im;
+        }
+    }
+
     /// gᵀ M⁻¹ g: the inverse of the effective mass the damper acts on, 1/kg.
     pub fn inverse_mass(&self, inv_m: &[f64]) -> f64 {
         let head: f64 = self.head.iter().map(|&(i, g)| g * g * inv_m[i]).sum();
@@ -84,8 +151,43 @@ impl ImplicitDamper {
             .sum::<f64>()
     }
 
-    /// w ← (I + dt c M⁻¹ g gᵀ)⁻¹ w for the given gᵀM⁻¹g.
-    #[inline]
+    /// [`Self::inverse_mass`] of every damper, into `out`: the same numbers, with each sum in
+    /// its own order, but four dampers' sums advancing side by side when their blocks have one
+    /// length (a single sum of a few hundred terms is one chain of dependent adds, 8 of them
+    /// cost about 4 % of a coupled-model step).
+    pub fn inverse_masses(dampers: &[ImplicitDamper], inv_m: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        for chunk in dampers.chunks(4) {
+            let n = chunk[0].block.len();
+            let Ok(four) = <&[ImplicitDamper; 4]>::try_from(chunk) else {
+                out.extend(chunk.iter().map(|d| d.inverse_mass(inv_m)));
+                continue;
+            };
+            if four.iter().any(|d| d.block.len() != n) {
+                out.extend(four.iter().map(|d| d.inverse_mass(inv_m)));
+                continue;
+            }
+            let g = four.each_ref().map(|d| &d.block[..n]);
+            let im = four
+                .each_ref()
+                .map(|d| &inv_m[d.block_start..d.block_start + n]);
+            // As `Iterator::sum` folds: from −0.0, in block order.
+            let mut sum = [-0.0f64; 4];
+            for k in 0..n {
+                for l in 0..4 {
+                    sum[l] += g[l][k] * g[l][k] * im[l][k];
+                }
+            }
+            for (d, s) in four.iter().zip(sum) {
+                let head: f64 = d.head.iter().map(|&(i, g)| g * g * inv_m[i]).sum();
+                out.push(head + s);
+            }
+        }
+    }
+
+    /// w ← (I + dt c M⁻¹ g gᵀ)⁻¹ w for the given gᵀM⁻¹g (the reference for
+    /// [`Self::apply_inverse_pair`], which the step uses).
+    #[cfg(test)]
     fn apply_inverse(&self, dt: f64, inv_m: &[f64], g_minv_g: f64, w: &mut [f64]) {
         let hc = dt * self.c;
         if hc <= 0.0 {
@@ -206,6 +308,8 @@ pub struct Zhai {
     inv_m: Vec<f64>,
     ax: Vec<f64>,
     av: Vec<f64>,
+    /// gᵀM⁻¹g per implicit damper (scratch).
+    gmg: Vec<f64>,
     pub steps: u64,
     first: bool,
     /// |x| above which a state counts as runaway, per DOF (set from the static state).
@@ -228,6 +332,7 @@ impl Zhai {
             inv_m: sys.mass().iter().map(|m| 1.0 / m).collect(),
             ax: vec![0.0; n],
             av: vec![0.0; n],
+            gmg: Vec::new(),
             steps: 0,
             first: true,
             runaway: vec![f64::INFINITY; n],
@@ -243,6 +348,27 @@ impl Zhai {
         }
     }
 
+    /// [`Self::eval`], then whether every degree of freedom is finite and inside its runaway
+    /// bound, in one pass over the state (no early exit, no short-circuit: the pass
+    /// vectorises).
+    fn eval_checked<S: Dynamics>(&mut self, sys: &mut S) -> bool {
+        sys.forces(self.t, &self.x, &self.v, &mut self.f);
+        let mut bad = false;
+        for (((((a, f), im), x), v), r) in self
+            .a
+            .iter_mut()
+            .zip(&self.f)
+            .zip(&self.inv_m)
+            .zip(&self.x)
+            .zip(&self.v)
+            .zip(&self.runaway)
+        {
+            *a = f * im;
+            bad |= !(x.is_finite() & v.is_finite() & a.is_finite()) | (x.abs() > *r);
+        }
+        !bad
+    }
+
     /// Degree of freedom `i` finite and inside its runaway bound.
     fn dof_ok(&self, i: usize) -> bool {
         let xi = self.x[i];
@@ -250,16 +376,6 @@ impl Zhai {
             && self.v[i].is_finite()
             && self.a[i].is_finite()
             && xi.abs() <= self.runaway[i]
-    }
-
-    /// Every degree of freedom finite and inside its runaway bound (no early exit, no
-    /// short-circuit: the pass vectorises).
-    fn state_ok(&self) -> bool {
-        let mut bad = false;
-        for (((x, v), a), r) in self.x.iter().zip(&self.v).zip(&self.a).zip(&self.runaway) {
-            bad |= !(x.is_finite() & v.is_finite() & a.is_finite()) | (x.abs() > *r);
-        }
-        !bad
     }
 
     /// One step. Fails, naming the time and the degree of freedom, when the state becomes
@@ -296,10 +412,9 @@ impl Zhai {
                 *ax = (0.5 + psi) * a - psi * ap;
                 *av = (1.0 + phi) * a - phi * ap;
             }
-            for d in dampers {
-                let gmg = d.inverse_mass(&self.inv_m);
-                d.apply_inverse(dt, &self.inv_m, gmg, &mut self.ax);
-                d.apply_inverse(dt, &self.inv_m, gmg, &mut self.av);
+            ImplicitDamper::inverse_masses(dampers, &self.inv_m, &mut self.gmg);
+            for (d, &gmg) in dampers.iter().zip(&self.gmg) {
+                d.apply_inverse_pair(dt, &self.inv_m, gmg, &mut self.ax, &mut self.av);
             }
             for (((x, v), &ax), &av) in self
                 .x
@@ -314,12 +429,13 @@ impl Zhai {
         }
         std::mem::swap(&mut self.a, &mut self.a_prev);
         self.t += dt;
-        self.eval(sys);
+        let ok = self.eval_checked(sys);
         self.first = false;
         self.steps += 1;
-        // Divergence check every step: one branch-free pass over the state (vectorises), and
-        // only when it finds something the search for the first offending degree of freedom.
-        if !self.state_ok() {
+        // Divergence check every step: one branch-free pass over the state (vectorises, fused
+        // with the accelerations), and only when it finds something the search for the first
+        // offending degree of freedom.
+        if !ok {
             let i = (0..self.x.len())
                 .find(|&i| !self.dof_ok(i))
                 .unwrap_or_default();
@@ -906,6 +1022,52 @@ impl<S: Dynamics> Dynamics for Restrained<'_, S> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The paired damper update equals two single updates to the bit (block lengths with and
+    /// without a remainder, a head entry, zero and non-zero damping).
+    #[test]
+    fn paired_damper_update_equals_two_single_updates() {
+        for (len, c) in [(219usize, 3.0e5), (8, 1.0e4), (5, 0.0)] {
+            let n = len + 6;
+            let d = ImplicitDamper {
+                name: "test".into(),
+                c,
+                head: vec![(1, 1.0)],
+                block_start: 4,
+                block: (0..len)
+                    .map(|k| ((k * 7 % 13) as f64 - 6.0) * 0.1)
+                    .collect(),
+            };
+            let inv_m: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
+            let a0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let b0: Vec<f64> = (0..n).map(|i| (i as f64 * 1.1).cos()).collect();
+            let gmg = d.inverse_mass(&inv_m);
+            // Four (and five, with a remainder) dampers' sums side by side: the same bits.
+            let mut many = vec![d.clone(); 5];
+            for (k, m) in many.iter_mut().enumerate() {
+                m.block_start = k.min(5);
+                m.block.iter_mut().for_each(|g| *g *= 1.0 + k as f64);
+            }
+            let mut side = Vec::new();
+            ImplicitDamper::inverse_masses(&many, &inv_m[..], &mut side);
+            let single: Vec<f64> = many.iter().map(|m| m.inverse_mass(&inv_m)).collect();
+            assert_eq!(
+                side.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                single.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+            );
+            let (mut a1, mut b1) = (a0.clone(), b0.clone());
+            d.apply_inverse(4e-5, &inv_m, gmg, &mut a1);
+            d.apply_inverse(4e-5, &inv_m, gmg, &mut b1);
+            let (mut a2, mut b2) = (a0.clone(), b0.clone());
+            d.apply_inverse_pair(4e-5, &inv_m, gmg, &mut a2, &mut b2);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a1), bits(&a2), "len {len}");
+            assert_eq!(bits(&b1), bits(&b2), "len {len}");
+            if c > 0.0 {
+                assert_ne!(bits(&a1), bits(&a0), "the update must change something");
+            }
+        }
+    }
 
     #[test]
     fn block_arrow_elimination_solves_like_the_dense_lu_and_refuses_a_coupled_matrix() {
