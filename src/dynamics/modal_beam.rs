@@ -303,11 +303,14 @@ pub struct SupportGrid {
     half_pad: usize,
     /// Column-major table, `cols[p * half_pad + s] = sin(j_p θ_s)`, p in permuted order.
     cols: Vec<f64>,
-    /// The same table by blocks of [`LANES`] folded coefficients, odd j then even j, each group
-    /// padded with zeros to whole blocks: `blocks[(b * half + s) * LANES + i] = sin(j_{p(b, i)} θ_s)`.
-    blocks: Vec<f64>,
-    /// Permuted position of each block's first lane, and how many of its lanes are real.
-    block_start: Vec<(usize, usize)>,
+    /// The same table by blocks of [`LANES`] folded coefficients, per parity (odd j, then even
+    /// j), each parity padded with zeros to whole blocks and interleaved by support:
+    /// `blocks[q][(s * nb_q + b) * LANES + i] = sin(j_{p(b, i)} θ_s)` for the nb_q blocks of
+    /// parity q (so that several blocks' sums read one row per support).
+    blocks: [Vec<f64>; 2],
+    /// Per parity, the permuted position of each block's first lane, and how many of its lanes
+    /// are real.
+    block_start: [Vec<(usize, usize)>; 2],
 }
 
 /// Where each mode of a beam goes among the folded coefficients of a [`SupportGrid`].
@@ -344,15 +347,17 @@ impl SupportGrid {
                 cols[p * half_pad + s] = table(p, s);
             }
         }
-        let mut blocks = Vec::new();
-        let mut block_start = Vec::new();
-        for (first, end) in [(0, n_odd), (n_odd, s_n)] {
-            for p0 in (first..end).step_by(LANES) {
-                let lanes = (end - p0).min(LANES);
-                block_start.push((p0, lanes));
-                for s in 0..half {
+        let mut blocks = [Vec::new(), Vec::new()];
+        let mut block_start = [Vec::new(), Vec::new()];
+        for (q, (first, end)) in [(0, n_odd), (n_odd, s_n)].into_iter().enumerate() {
+            block_start[q] = (first..end)
+                .step_by(LANES)
+                .map(|p0| (p0, (end - p0).min(LANES)))
+                .collect();
+            for s in 0..half {
+                for &(p0, lanes) in &block_start[q] {
                     for i in 0..LANES {
-                        blocks.push(if i < lanes { table(p0 + i, s) } else { 0.0 });
+                        blocks[q].push(if i < lanes { table(p0 + i, s) } else { 0.0 });
                     }
                 }
             }
@@ -456,22 +461,73 @@ impl SupportGrid {
     /// the order p = 0, 1, …, so the result is bit-identical to the plain double loop.
     #[inline]
     pub fn to_supports<const R: usize>(&self, q: &[[f64; R]], w: [&mut [f64]; R]) {
+        #[cfg(target_arch = "x86_64")]
+        if avx_available() {
+            // SAFETY: the CPU has AVX (checked at run time).
+            return unsafe { self.to_supports_avx(q, w) };
+        }
+        self.to_supports_with::<Portable, R, 2>(q, w)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn to_supports_avx<const R: usize>(&self, q: &[[f64; R]], w: [&mut [f64]; R]) {
+        self.to_supports_with::<Avx, R, 3>(q, w)
+    }
+
+    /// [`SupportGrid::to_supports`] with kernel `K`, `B` blocks of [`LANES`] supports at a time
+    /// (B × R independent accumulators hide the add latency; each still sums over the folded
+    /// coefficients in order, so B does not change a bit).
+    #[inline(always)]
+    fn to_supports_with<K: ColumnKernel, const R: usize, const B: usize>(
+        &self,
+        q: &[[f64; R]],
+        w: [&mut [f64]; R],
+    ) {
         let (sn, h, hp, no) = (self.supports, self.half, self.half_pad, self.n_odd);
         let (q_odd, q_even) = q[..sn].split_at(no);
         let (c_odd, c_even) = self.cols.split_at(no * hp);
-        // Odd j: sin(j θ_{S−1−s}) = +sin(j θ_s); even j: −sin(j θ_s).
-        for s0 in (0..h).step_by(LANES) {
-            let odd = column_sums(c_odd, hp, s0, q_odd);
-            let even = column_sums(c_even, hp, s0, q_even);
-            let nb = (h - s0).min(LANES);
+        let mut s0 = 0;
+        while s0 + B * LANES <= hp {
+            let offsets = std::array::from_fn(|b| s0 + b * LANES);
+            let odd = K::column_sums::<R, B>(c_odd, hp, offsets, q_odd);
+            let even = K::column_sums::<R, B>(c_even, hp, offsets, q_even);
             for r in 0..R {
-                for i in 0..nb {
-                    let s = s0 + i;
-                    w[r][s] = odd[r][i] + even[r][i];
-                    let mirror = sn - 1 - s;
-                    if mirror != s {
-                        w[r][mirror] = odd[r][i] - even[r][i];
-                    }
+                Self::store_mirrored(sn, h, s0, &odd[r], &even[r], &mut *w[r]);
+            }
+            s0 += B * LANES;
+        }
+        while s0 < h {
+            let odd = K::column_sums::<R, 1>(c_odd, hp, [s0], q_odd);
+            let even = K::column_sums::<R, 1>(c_even, hp, [s0], q_even);
+            for r in 0..R {
+                Self::store_mirrored(sn, h, s0, &odd[r], &even[r], &mut *w[r]);
+            }
+            s0 += LANES;
+        }
+    }
+
+    /// Support values from the odd-j and even-j sums of the supports s0.. (below `h`): odd j
+    /// give sin(j θ_{S−1−s}) = +sin(j θ_s), even j −sin(j θ_s).
+    #[inline(always)]
+    fn store_mirrored(
+        sn: usize,
+        h: usize,
+        s0: usize,
+        odd: &[[f64; LANES]],
+        even: &[[f64; LANES]],
+        w: &mut [f64],
+    ) {
+        for (b, (o, e)) in odd.iter().zip(even).enumerate() {
+            for i in 0..LANES {
+                let s = s0 + b * LANES + i;
+                if s >= h {
+                    return;
+                }
+                w[s] = o[i] + e[i];
+                let mirror = sn - 1 - s;
+                if mirror != s {
+                    w[mirror] = o[i] - e[i];
                 }
             }
         }
@@ -484,7 +540,34 @@ impl SupportGrid {
     /// s = 0, 1, … in order, bit-identical to the plain loop.
     #[inline]
     pub fn from_supports<const R: usize>(&self, f: [&[f64]; R], out: [&mut [f64]; R]) {
-        let (sn, h, no) = (self.supports, self.half, self.n_odd);
+        #[cfg(target_arch = "x86_64")]
+        if avx_available() {
+            // SAFETY: the CPU has AVX (checked at run time).
+            return unsafe { self.folded_from_supports_avx(f, out) };
+        }
+        self.folded_from_supports_with::<Portable, R, 2>(f, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn folded_from_supports_avx<const R: usize>(
+        &self,
+        f: [&[f64]; R],
+        out: [&mut [f64]; R],
+    ) {
+        self.folded_from_supports_with::<Avx, R, 3>(f, out)
+    }
+
+    /// [`SupportGrid::from_supports`] with kernel `K`, `B` blocks of [`LANES`] folded
+    /// coefficients at a time (as in [`SupportGrid::to_supports_with`]: every sum still runs
+    /// over the supports in order).
+    #[inline(always)]
+    fn folded_from_supports_with<K: ColumnKernel, const R: usize, const B: usize>(
+        &self,
+        f: [&[f64]; R],
+        out: [&mut [f64]; R],
+    ) {
+        let (sn, h) = (self.supports, self.half);
         // The mirrored supports' sums (odd j) and differences (even j).
         let mirrored = |r: usize, s: usize| {
             let mirror = sn - 1 - s;
@@ -500,11 +583,13 @@ impl SupportGrid {
                 or[..sn].fill(0.0);
                 for s in 0..h {
                     let (plus, minus) = mirrored(r, s);
-                    for (b, &(p0, lanes)) in self.block_start.iter().enumerate() {
-                        let v = if p0 < no { plus } else { minus };
-                        let t = &self.blocks[(b * h + s) * LANES..];
-                        for i in 0..lanes {
-                            or[p0 + i] += t[i] * v;
+                    for (q, v) in [plus, minus].into_iter().enumerate() {
+                        let nb = self.block_start[q].len();
+                        for (b, &(p0, lanes)) in self.block_start[q].iter().enumerate() {
+                            let t = &self.blocks[q][(s * nb + b) * LANES..];
+                            for i in 0..lanes {
+                                or[p0 + i] += t[i] * v;
+                            }
                         }
                     }
                 }
@@ -518,17 +603,32 @@ impl SupportGrid {
                 (plus[s][r], minus[s][r]) = mirrored(r, s);
             }
         }
-        let (plus, minus) = (&plus[..h], &minus[..h]);
-        for (b, &(p0, lanes)) in self.block_start.iter().enumerate() {
-            let pm = if p0 < no { plus } else { minus };
-            let acc = column_sums(
-                &self.blocks[b * h * LANES..(b + 1) * h * LANES],
-                LANES,
-                0,
-                pm,
-            );
-            for r in 0..R {
-                out[r][p0..p0 + lanes].copy_from_slice(&acc[r][..lanes]);
+        let mut out = out;
+        for (q, pm) in [&plus[..h], &minus[..h]].into_iter().enumerate() {
+            let starts = &self.block_start[q];
+            let stride = starts.len() * LANES;
+            let table = &self.blocks[q];
+            let mut put = |b0: usize, acc: &[[f64; LANES]], r: usize| {
+                for (b, a) in acc.iter().enumerate() {
+                    let (p0, lanes) = starts[b0 + b];
+                    out[r][p0..p0 + lanes].copy_from_slice(&a[..lanes]);
+                }
+            };
+            let mut b0 = 0;
+            while b0 + B <= starts.len() {
+                let offsets = std::array::from_fn(|b| (b0 + b) * LANES);
+                let acc = K::column_sums::<R, B>(table, stride, offsets, pm);
+                for (r, a) in acc.iter().enumerate() {
+                    put(b0, a, r);
+                }
+                b0 += B;
+            }
+            while b0 < starts.len() {
+                let acc = K::column_sums::<R, 1>(table, stride, [b0 * LANES], pm);
+                for (r, a) in acc.iter().enumerate() {
+                    put(b0, a, r);
+                }
+                b0 += 1;
             }
         }
     }
@@ -550,30 +650,111 @@ const LANES: usize = 4;
 /// up to 2 × 64 supports take the register-blocked path).
 const MIRROR_CHUNK: usize = 64;
 
-/// `acc[r][i] = Σ_p table[p * stride + s0 + i] · x[p][r]`, p in order, for the [`LANES`] rows
-/// s0.. of a column-major table: the accumulators are returned by value so that they stay in
-/// registers (an accumulator array behind a reference is kept in memory), and `x` is
-/// interleaved so that the loop body has no bounds check between the multiply-adds (which
-/// would keep the compiler from pairing them into vector instructions).
-#[inline(always)]
-fn column_sums<const R: usize>(
-    table: &[f64],
-    stride: usize,
-    s0: usize,
-    x: &[[f64; R]],
-) -> [[f64; LANES]; R] {
-    // Explicit vectors: the compiler does not pair the scalar multiply-adds by itself. Each
-    // lane is an IEEE multiply then add (no fused multiply-add), so the result is the same to
-    // the bit as the scalar loop on every target.
-    let mut acc = [f64x4::ZERO; R];
-    for (column, c) in table.chunks_exact(stride).zip(x) {
-        let col: [f64; LANES] = column[s0..s0 + LANES].try_into().expect("LANES rows");
-        let col = f64x4::from(col);
-        for r in 0..R {
-            acc[r] += col * f64x4::splat(c[r]);
+/// The inner kernel of the support transforms on one instruction set:
+/// `acc[r][b][i] = Σ_p table[p * stride + offsets[b] + i] · x[p][r]`, p in order, for B blocks
+/// of [`LANES`] rows of a column-major table. The accumulators are returned by value so that
+/// they stay in registers (an accumulator array behind a reference is kept in memory), and `x`
+/// is interleaved so that the loop body has no bounds check between the multiply-adds. Each
+/// lane is an IEEE multiply then add (no fused multiply-add), so every kernel gives the same
+/// bits as the scalar loop on every target.
+trait ColumnKernel {
+    fn column_sums<const R: usize, const B: usize>(
+        table: &[f64],
+        stride: usize,
+        offsets: [usize; B],
+        x: &[[f64; R]],
+    ) -> [[[f64; LANES]; B]; R];
+}
+
+/// Any target: `wide`'s portable vectors (SSE2 on baseline x86-64).
+struct Portable;
+
+impl ColumnKernel for Portable {
+    #[inline(always)]
+    fn column_sums<const R: usize, const B: usize>(
+        table: &[f64],
+        stride: usize,
+        offsets: [usize; B],
+        x: &[[f64; R]],
+    ) -> [[[f64; LANES]; B]; R] {
+        // Explicit vectors: the compiler does not pair the scalar multiply-adds by itself.
+        let mut acc = [[f64x4::ZERO; B]; R];
+        for (column, c) in table.chunks_exact(stride).zip(x) {
+            let cols = offsets.map(|o| {
+                let col: [f64; LANES] = column[o..o + LANES].try_into().expect("LANES rows");
+                f64x4::from(col)
+            });
+            for r in 0..R {
+                let cr = f64x4::splat(c[r]);
+                for b in 0..B {
+                    acc[r][b] += cols[b] * cr;
+                }
+            }
+        }
+        acc.map(|a| a.map(|v| v.to_array()))
+    }
+}
+
+/// x86-64 with AVX, chosen at run time ([`avx_available`]): the same multiplies and adds in
+/// the same order on 4-wide registers, so the same bits as [`Portable`]. The build stays
+/// baseline x86-64: no CPU requirement for users.
+#[cfg(target_arch = "x86_64")]
+struct Avx;
+
+#[cfg(target_arch = "x86_64")]
+impl ColumnKernel for Avx {
+    #[inline(always)]
+    fn column_sums<const R: usize, const B: usize>(
+        table: &[f64],
+        stride: usize,
+        offsets: [usize; B],
+        x: &[[f64; R]],
+    ) -> [[[f64; LANES]; B]; R] {
+        use std::arch::x86_64::{
+            _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd,
+            _mm256_storeu_pd,
+        };
+        assert!(offsets.iter().all(|&o| o + LANES <= stride));
+        let columns = (table.len() / stride).min(x.len());
+        // SAFETY: only reached from functions compiled with AVX enabled, which are only called
+        // after the run-time check; every load is of LANES f64 inside column p < `columns` of
+        // `stride` values (offsets asserted above), and x[p] is in bounds for p < `columns`.
+        unsafe {
+            // Plain loops and raw pointers, no closures: an intrinsic inlines only into code
+            // compiled with AVX (a closure is not), and the slice checks kept the columns on
+            // the stack.
+            let mut acc = [[_mm256_setzero_pd(); B]; R];
+            let t = table.as_ptr();
+            for p in 0..columns {
+                let col = t.add(p * stride);
+                let c = x.get_unchecked(p);
+                let mut cols = [_mm256_setzero_pd(); B];
+                for b in 0..B {
+                    cols[b] = _mm256_loadu_pd(col.add(offsets[b]));
+                }
+                for r in 0..R {
+                    let cr = _mm256_set1_pd(c[r]);
+                    for b in 0..B {
+                        acc[r][b] = _mm256_add_pd(acc[r][b], _mm256_mul_pd(cols[b], cr));
+                    }
+                }
+            }
+            let mut out = [[[0.0; LANES]; B]; R];
+            for r in 0..R {
+                for b in 0..B {
+                    _mm256_storeu_pd(out[r][b].as_mut_ptr(), acc[r][b]);
+                }
+            }
+            out
         }
     }
-    acc.map(|a| a.to_array())
+}
+
+/// Whether this CPU has AVX (cached by the standard library after the first query).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn avx_available() -> bool {
+    std::is_x86_feature_detected!("avx")
 }
 
 thread_local! {
@@ -595,6 +776,51 @@ pub fn with_scratch<T>(len: usize, f: impl FnOnce(&mut [f64]) -> T) -> T {
 #[cfg(test)]
 mod grid_tests {
     use super::*;
+
+    /// The run-time AVX path of the support transforms gives the portable path's bits (the
+    /// results must not depend on the CPU: the cache key does not name it). Skipped, with a
+    /// note, on a CPU without AVX.
+    #[test]
+    fn avx_and_portable_support_transforms_agree_to_the_bit() {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if !avx_available() {
+                eprintln!("no AVX on this CPU: only the portable path exists here");
+                return;
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for supports in [1usize, 7, 40, 41, 44, 131] {
+                let g = SupportGrid::new(supports);
+                let q: Vec<[f64; 2]> = (0..supports)
+                    .map(|p| [(p as f64 * 0.77).sin() * 1e-4, (p as f64 * 0.31).cos()])
+                    .collect();
+                let (mut a0, mut a1) = (vec![0.0; supports], vec![0.0; supports]);
+                let (mut b0, mut b1) = (vec![0.0; supports], vec![0.0; supports]);
+                g.to_supports_with::<Portable, 2, 2>(&q, [&mut a0, &mut a1]);
+                // SAFETY: AVX checked above.
+                unsafe { g.to_supports_avx::<2>(&q, [&mut b0, &mut b1]) };
+                assert_eq!(
+                    (bits(&a0), bits(&a1)),
+                    (bits(&b0), bits(&b1)),
+                    "S={supports}"
+                );
+                let f0: Vec<f64> = (0..supports)
+                    .map(|s| (s as f64 * 0.7).sin() * 1e3)
+                    .collect();
+                let f1: Vec<f64> = (0..supports)
+                    .map(|s| (s as f64 * 1.9).cos() * 1e2)
+                    .collect();
+                g.folded_from_supports_with::<Portable, 2, 2>([&f0, &f1], [&mut a0, &mut a1]);
+                // SAFETY: AVX checked above.
+                unsafe { g.folded_from_supports_avx::<2>([&f0, &f1], [&mut b0, &mut b1]) };
+                assert_eq!(
+                    (bits(&a0), bits(&a1)),
+                    (bits(&b0), bits(&b1)),
+                    "S={supports}"
+                );
+            }
+        }
+    }
 
     /// Direct sums over every mode and support against the folded transforms, for odd and even
     /// support counts and mode counts beyond 2S (several folds, nodes at every support).
