@@ -4,6 +4,7 @@
 pub mod bearing;
 pub mod cli;
 pub mod config;
+pub mod cpu;
 pub mod dynamics;
 pub mod error;
 pub mod excitation;

@@ -200,7 +200,7 @@ impl RollerContactLaw {
     /// written well before (a vector built from just-stored scalars stalls on store
     /// forwarding, which cost more than the iterations).
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     fn solve_squeezed(
         &self,
         idx: &[usize],
@@ -271,7 +271,7 @@ impl RollerContactLaw {
     /// operations in its order (IEEE lane-wise, no fused multiply-add) and stops at the scalar
     /// iteration's test, so each lane's (u, w) is the scalar result to the bit. Returns
     /// (u, w, did not leave the domain).
-    #[inline]
+    #[inline(always)]
     fn newton4(
         &self,
         delta: [f64; 4],
@@ -677,6 +677,46 @@ impl BearingModel {
     /// slices.
     #[allow(clippy::too_many_arguments)]
     pub fn evaluate_tilted(
+        &self,
+        d: &RingDisplacement,
+        tilt: &RingTilt,
+        d_dot: Option<(&RingDisplacement, &RingTilt)>,
+        cage_angle: [f64; 2],
+        op: &Operating,
+        with_stiffness: bool,
+        out: &mut BearingEvaluation,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx_available() {
+            // SAFETY: the CPU has AVX (checked at run time).
+            return unsafe {
+                self.evaluate_tilted_avx(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+            };
+        }
+        self.evaluate_tilted_impl(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+    }
+
+    /// [`BearingModel::evaluate_tilted`] compiled with AVX enabled (see [`crate::cpu`]: the
+    /// same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn evaluate_tilted_avx(
+        &self,
+        d: &RingDisplacement,
+        tilt: &RingTilt,
+        d_dot: Option<(&RingDisplacement, &RingTilt)>,
+        cage_angle: [f64; 2],
+        op: &Operating,
+        with_stiffness: bool,
+        out: &mut BearingEvaluation,
+    ) {
+        self.evaluate_tilted_impl(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn evaluate_tilted_impl(
         &self,
         d: &RingDisplacement,
         tilt: &RingTilt,

@@ -471,17 +471,19 @@ impl CoupledModel {
     }
 }
 
-impl Dynamics for CoupledModel {
-    fn dofs(&self) -> usize {
-        self.mass.len()
+impl CoupledModel {
+    /// [`Dynamics::forces`] compiled with AVX enabled (see [`crate::cpu`]: the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn forces_avx(&mut self, t: f64, x: &[f64], v: &[f64], f: &mut [f64]) {
+        self.forces_impl(t, x, v, f)
     }
 
-    fn mass(&self) -> &[f64] {
-        &self.mass
-    }
-
-    fn forces(&mut self, t: f64, x: &[f64], v: &[f64], f: &mut [f64]) {
+    /// The force evaluation of [`Dynamics::forces`] (inlined into each CPU path).
+    #[inline(always)]
+    fn forces_impl(&mut self, t: f64, x: &[f64], v: &[f64], f: &mut [f64]) {
         f.fill(0.0);
+
         self.bearing_fault = None;
         // Vehicle suspensions, the wheelsets' bending modes, and gravity.
         self.layout.mb.add_element_forces(x, v, f);
@@ -687,6 +689,25 @@ impl Dynamics for CoupledModel {
                 }
             }
         }
+    }
+}
+
+impl Dynamics for CoupledModel {
+    fn dofs(&self) -> usize {
+        self.mass.len()
+    }
+
+    fn mass(&self) -> &[f64] {
+        &self.mass
+    }
+
+    fn forces(&mut self, t: f64, x: &[f64], v: &[f64], f: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx_available() {
+            // SAFETY: the CPU has AVX (checked at run time).
+            return unsafe { self.forces_avx(t, x, v, f) };
+        }
+        self.forces_impl(t, x, v, f)
     }
 
     fn implicit_dampers(&self) -> &[ImplicitDamper] {

@@ -73,7 +73,7 @@ impl ImplicitDamper {
     }
 
     /// (gᵀ a, gᵀ b) in one pass over the block, each summed exactly as [`Self::dot`] sums it.
-    #[inline]
+    #[inline(always)]
     fn dot_pair(&self, a: &[f64], b: &[f64]) -> (f64, f64) {
         let mut sa: f64 = self.head.iter().map(|&(i, g)| g * a[i]).sum();
         let mut sb: f64 = self.head.iter().map(|&(i, g)| g * b[i]).sum();
@@ -106,7 +106,7 @@ impl ImplicitDamper {
 
     /// [`Self::apply_inverse`] on `a` and on `b` in one pass over the block: the same numbers
     /// (the two updates are independent).
-    #[inline]
+    #[inline(always)]
     fn apply_inverse_pair(
         &self,
         dt: f64,
@@ -155,6 +155,7 @@ impl ImplicitDamper {
     /// its own order, but four dampers' sums advancing side by side when their blocks have one
     /// length (a single sum of a few hundred terms is one chain of dependent adds, 8 of them
     /// cost about 4 % of a coupled-model step).
+    #[inline(always)]
     pub fn inverse_masses(dampers: &[ImplicitDamper], inv_m: &[f64], out: &mut Vec<f64>) {
         out.clear();
         for chunk in dampers.chunks(4) {
@@ -349,10 +350,27 @@ impl Zhai {
     }
 
     /// [`Self::eval`], then whether every degree of freedom is finite and inside its runaway
-    /// bound, in one pass over the state (no early exit, no short-circuit: the pass
-    /// vectorises).
+    /// bound.
     fn eval_checked<S: Dynamics>(&mut self, sys: &mut S) -> bool {
         sys.forces(self.t, &self.x, &self.v, &mut self.f);
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx_available() {
+            // SAFETY: the CPU has AVX (checked at run time).
+            return unsafe { self.accelerations_checked_avx() };
+        }
+        self.accelerations_checked()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn accelerations_checked_avx(&mut self) -> bool {
+        self.accelerations_checked()
+    }
+
+    /// The accelerations from the forces and the divergence check in one pass over the state
+    /// (no early exit, no short-circuit: the pass vectorises).
+    #[inline(always)]
+    fn accelerations_checked(&mut self) -> bool {
         let mut bad = false;
         for (((((a, f), im), x), v), r) in self
             .a
@@ -378,17 +396,18 @@ impl Zhai {
             && xi.abs() <= self.runaway[i]
     }
 
-    /// One step. Fails, naming the time and the degree of freedom, when the state becomes
-    /// non-finite or runs away.
-    pub fn step<S: Dynamics>(&mut self, sys: &mut S) -> Result<(), Error> {
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn predict_avx(&mut self, dampers: &[ImplicitDamper], psi: f64, phi: f64) {
+        self.predict(dampers, psi, phi)
+    }
+
+    /// The step's update of positions and velocities from the accelerations (see the module
+    /// doc), with the implicit dampers' correction.
+    #[inline(always)]
+    fn predict(&mut self, dampers: &[ImplicitDamper], psi: f64, phi: f64) {
         let dt = self.dt;
-        let (psi, phi) = if self.first {
-            (0.0, 0.0)
-        } else {
-            (self.params.psi, self.params.phi)
-        };
         let dt2 = dt * dt;
-        let dampers = sys.implicit_dampers();
         if dampers.is_empty() {
             // Iterators rather than indices: no bounds checks, so the loop vectorises.
             for (((x, v), &a), &ap) in self
@@ -426,6 +445,31 @@ impl Zhai {
                 *x += *v * dt + ax * dt2;
                 *v += av * dt;
             }
+        }
+    }
+
+    /// One step. Fails, naming the time and the degree of freedom, when the state becomes
+    /// non-finite or runs away.
+    pub fn step<S: Dynamics>(&mut self, sys: &mut S) -> Result<(), Error> {
+        let dt = self.dt;
+        let (psi, phi) = if self.first {
+            (0.0, 0.0)
+        } else {
+            (self.params.psi, self.params.phi)
+        };
+        let dampers = sys.implicit_dampers();
+        #[cfg(target_arch = "x86_64")]
+        let done = if crate::cpu::avx_available() {
+            // SAFETY: the CPU has AVX (checked at run time).
+            unsafe { self.predict_avx(dampers, psi, phi) };
+            true
+        } else {
+            false
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let done = false;
+        if !done {
+            self.predict(dampers, psi, phi);
         }
         std::mem::swap(&mut self.a, &mut self.a_prev);
         self.t += dt;

@@ -750,12 +750,7 @@ impl ColumnKernel for Avx {
     }
 }
 
-/// Whether this CPU has AVX (cached by the standard library after the first query).
-#[cfg(target_arch = "x86_64")]
-#[inline]
-fn avx_available() -> bool {
-    std::is_x86_feature_detected!("avx")
-}
+use crate::cpu::avx_available;
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
