@@ -438,6 +438,23 @@ impl SupportGrid {
     /// the output chains every add through memory).
     #[inline]
     pub fn fold<const R: usize>(&self, f: &ModeFold, q: [&[f64]; R], out: &mut [[f64; R]]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx_available() {
+            // SAFETY: the CPU has AVX (checked at run time).
+            return unsafe { self.fold_avx::<R>(f, q, out) };
+        }
+        self.fold_impl::<R>(f, q, out)
+    }
+
+    /// Compiled with AVX enabled (see [`crate::cpu`]: the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn fold_avx<const R: usize>(&self, f: &ModeFold, q: [&[f64]; R], out: &mut [[f64; R]]) {
+        self.fold_impl::<R>(f, q, out)
+    }
+
+    #[inline(always)]
+    fn fold_impl<const R: usize>(&self, f: &ModeFold, q: [&[f64]; R], out: &mut [[f64; R]]) {
         let n = f.index.len();
         let q = q.map(|v| &v[..n]);
         for (o, w) in out.iter_mut().zip(f.gather_start.windows(2)) {

@@ -266,6 +266,23 @@ impl VerticalTrack {
     /// The rail's displacement at the supports and the modal forces of the pad forces go through
     /// the folded transforms of [`SupportGrid`] (O(supports² + modes)); no allocation.
     pub fn forces(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx_available() {
+            // SAFETY: the CPU has AVX (checked at run time).
+            return unsafe { self.forces_avx(x, v, f) };
+        }
+        self.forces_impl(x, v, f)
+    }
+
+    /// Compiled with AVX enabled (see [`crate::cpu`]: the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn forces_avx(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
+        self.forces_impl(x, v, f)
+    }
+
+    #[inline(always)]
+    fn forces_impl(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
         let n = self.modes();
         for k in 0..n {
             f[k] = -self.beam.modal_stiffness[k] * x[k];

@@ -101,6 +101,23 @@ impl LateralTrack {
     /// the modal forces of the support forces go through the folded transforms of
     /// [`SupportGrid`]: O(supports² + modes) instead of O(supports × modes), no allocation.
     pub fn forces(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx_available() {
+            // SAFETY: the CPU has AVX (checked at run time).
+            return unsafe { self.forces_avx(x, v, f) };
+        }
+        self.forces_impl(x, v, f)
+    }
+
+    /// Compiled with AVX enabled (see [`crate::cpu`]: the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn forces_avx(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
+        self.forces_impl(x, v, f)
+    }
+
+    #[inline(always)]
+    fn forces_impl(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
         let (ny, nt) = (self.bending.modes(), self.torsion.modes());
         let (xy, xt) = x.split_at(ny);
         let (vy, vt) = v.split_at(ny);
