@@ -767,6 +767,7 @@ impl ColumnKernel for Avx {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
 use crate::cpu::avx_available;
 
 thread_local! {
