@@ -8,6 +8,22 @@
 //! their accumulator layout. So every path gives the same bits, which the tests check
 //! (`avx_and_portable_*` tests) and the cache key relies on (it does not name the CPU path).
 
+/// The body of a function with an AVX copy: `avx_dispatch!(unsafe_avx_call, portable_call)`
+/// returns the AVX copy's result where the CPU has AVX, else evaluates the portable call. The
+/// AVX copy is a `#[target_feature(enable = "avx")] unsafe fn` (`#[cfg(target_arch =
+/// "x86_64")]`) that calls the same `#[inline(always)]` body as the portable call.
+macro_rules! avx_dispatch {
+    ($avx:expr, $portable:expr) => {{
+        #[cfg(target_arch = "x86_64")]
+        if $crate::cpu::avx_available() {
+            // SAFETY: the AVX copy runs only on a CPU with AVX (checked just above).
+            return unsafe { $avx };
+        }
+        $portable
+    }};
+}
+pub(crate) use avx_dispatch;
+
 #[cfg(test)]
 thread_local! {
     static PORTABLE_ONLY: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };

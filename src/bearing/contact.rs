@@ -240,7 +240,8 @@ impl RollerContactLaw {
     /// [`RollerContactLaw::loads_warm`] of up to four rollers (`uw.len()` of them) through the
     /// batched path of the bearing evaluation ([`Self::solve_squeezed`]), into `out`: for the
     /// bit-identity test.
-    pub fn loads_warm4(
+    #[cfg(test)]
+    fn loads_warm4(
         &self,
         delta: &[f64; 4],
         f_rad: &[f64; 4],
@@ -686,14 +687,10 @@ impl BearingModel {
         with_stiffness: bool,
         out: &mut BearingEvaluation,
     ) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::cpu::avx_available() {
-            // SAFETY: the CPU has AVX (checked at run time).
-            return unsafe {
-                self.evaluate_tilted_avx(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
-            };
-        }
-        self.evaluate_tilted_impl(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+        crate::cpu::avx_dispatch!(
+            self.evaluate_tilted_avx(d, tilt, d_dot, cage_angle, op, with_stiffness, out),
+            self.evaluate_tilted_impl(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+        )
     }
 
     /// [`BearingModel::evaluate_tilted`] compiled with AVX enabled (see [`crate::cpu`]: the

@@ -702,12 +702,7 @@ impl Dynamics for CoupledModel {
     }
 
     fn forces(&mut self, t: f64, x: &[f64], v: &[f64], f: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::cpu::avx_available() {
-            // SAFETY: the CPU has AVX (checked at run time).
-            return unsafe { self.forces_avx(t, x, v, f) };
-        }
-        self.forces_impl(t, x, v, f)
+        crate::cpu::avx_dispatch!(self.forces_avx(t, x, v, f), self.forces_impl(t, x, v, f))
     }
 
     fn implicit_dampers(&self) -> &[ImplicitDamper] {

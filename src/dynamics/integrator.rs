@@ -353,24 +353,22 @@ impl Zhai {
     /// bound.
     fn eval_checked<S: Dynamics>(&mut self, sys: &mut S) -> bool {
         sys.forces(self.t, &self.x, &self.v, &mut self.f);
-        #[cfg(target_arch = "x86_64")]
-        if crate::cpu::avx_available() {
-            // SAFETY: the CPU has AVX (checked at run time).
-            return unsafe { self.accelerations_checked_avx() };
-        }
-        self.accelerations_checked()
+        crate::cpu::avx_dispatch!(
+            self.accelerations_checked_avx(),
+            self.accelerations_checked_impl()
+        )
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn accelerations_checked_avx(&mut self) -> bool {
-        self.accelerations_checked()
+        self.accelerations_checked_impl()
     }
 
     /// The accelerations from the forces and the divergence check in one pass over the state
     /// (no early exit, no short-circuit: the pass vectorises).
     #[inline(always)]
-    fn accelerations_checked(&mut self) -> bool {
+    fn accelerations_checked_impl(&mut self) -> bool {
         let mut bad = false;
         for (((((a, f), im), x), v), r) in self
             .a
@@ -399,13 +397,20 @@ impl Zhai {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     unsafe fn predict_avx(&mut self, dampers: &[ImplicitDamper], psi: f64, phi: f64) {
-        self.predict(dampers, psi, phi)
+        self.predict_impl(dampers, psi, phi)
     }
 
     /// The step's update of positions and velocities from the accelerations (see the module
     /// doc), with the implicit dampers' correction.
-    #[inline(always)]
     fn predict(&mut self, dampers: &[ImplicitDamper], psi: f64, phi: f64) {
+        crate::cpu::avx_dispatch!(
+            self.predict_avx(dampers, psi, phi),
+            self.predict_impl(dampers, psi, phi)
+        )
+    }
+
+    #[inline(always)]
+    fn predict_impl(&mut self, dampers: &[ImplicitDamper], psi: f64, phi: f64) {
         let dt = self.dt;
         let dt2 = dt * dt;
         if dampers.is_empty() {
@@ -457,20 +462,7 @@ impl Zhai {
         } else {
             (self.params.psi, self.params.phi)
         };
-        let dampers = sys.implicit_dampers();
-        #[cfg(target_arch = "x86_64")]
-        let done = if crate::cpu::avx_available() {
-            // SAFETY: the CPU has AVX (checked at run time).
-            unsafe { self.predict_avx(dampers, psi, phi) };
-            true
-        } else {
-            false
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let done = false;
-        if !done {
-            self.predict(dampers, psi, phi);
-        }
+        self.predict(sys.implicit_dampers(), psi, phi);
         std::mem::swap(&mut self.a, &mut self.a_prev);
         self.t += dt;
         let ok = self.eval_checked(sys);

@@ -438,12 +438,10 @@ impl SupportGrid {
     /// the output chains every add through memory).
     #[inline]
     pub fn fold<const R: usize>(&self, f: &ModeFold, q: [&[f64]; R], out: &mut [[f64; R]]) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::cpu::avx_available() {
-            // SAFETY: the CPU has AVX (checked at run time).
-            return unsafe { self.fold_avx::<R>(f, q, out) };
-        }
-        self.fold_impl::<R>(f, q, out)
+        crate::cpu::avx_dispatch!(
+            self.fold_avx::<R>(f, q, out),
+            self.fold_impl::<R>(f, q, out)
+        )
     }
 
     /// Compiled with AVX enabled (see [`crate::cpu`]: the same bits).
@@ -478,12 +476,10 @@ impl SupportGrid {
     /// the order p = 0, 1, …, so the result is bit-identical to the plain double loop.
     #[inline]
     pub fn to_supports<const R: usize>(&self, q: &[[f64; R]], w: [&mut [f64]; R]) {
-        #[cfg(target_arch = "x86_64")]
-        if avx_available() {
-            // SAFETY: the CPU has AVX (checked at run time).
-            return unsafe { self.to_supports_avx(q, w) };
-        }
-        self.to_supports_with::<Portable, R, 2>(q, w)
+        crate::cpu::avx_dispatch!(
+            self.to_supports_avx(q, w),
+            self.to_supports_with::<Portable, R, 2>(q, w)
+        )
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -557,12 +553,10 @@ impl SupportGrid {
     /// s = 0, 1, … in order, bit-identical to the plain loop.
     #[inline]
     pub fn from_supports<const R: usize>(&self, f: [&[f64]; R], out: [&mut [f64]; R]) {
-        #[cfg(target_arch = "x86_64")]
-        if avx_available() {
-            // SAFETY: the CPU has AVX (checked at run time).
-            return unsafe { self.folded_from_supports_avx(f, out) };
-        }
-        self.folded_from_supports_with::<Portable, R, 2>(f, out)
+        crate::cpu::avx_dispatch!(
+            self.folded_from_supports_avx(f, out),
+            self.folded_from_supports_with::<Portable, R, 2>(f, out)
+        )
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -712,7 +706,7 @@ impl ColumnKernel for Portable {
     }
 }
 
-/// x86-64 with AVX, chosen at run time ([`avx_available`]): the same multiplies and adds in
+/// x86-64 with AVX, chosen at run time ([`crate::cpu::avx_available`]): the same multiplies and adds in
 /// the same order on 4-wide registers, so the same bits as [`Portable`]. The build stays
 /// baseline x86-64: no CPU requirement for users.
 #[cfg(target_arch = "x86_64")]
@@ -767,9 +761,6 @@ impl ColumnKernel for Avx {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-use crate::cpu::avx_available;
-
 thread_local! {
     static SCRATCH: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
 }
@@ -797,7 +788,7 @@ mod grid_tests {
     fn avx_and_portable_support_transforms_agree_to_the_bit() {
         #[cfg(target_arch = "x86_64")]
         {
-            if !avx_available() {
+            if !crate::cpu::avx_available() {
                 eprintln!("no AVX on this CPU: only the portable path exists here");
                 return;
             }

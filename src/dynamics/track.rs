@@ -266,12 +266,7 @@ impl VerticalTrack {
     /// The rail's displacement at the supports and the modal forces of the pad forces go through
     /// the folded transforms of [`SupportGrid`] (O(supports² + modes)); no allocation.
     pub fn forces(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::cpu::avx_available() {
-            // SAFETY: the CPU has AVX (checked at run time).
-            return unsafe { self.forces_avx(x, v, f) };
-        }
-        self.forces_impl(x, v, f)
+        crate::cpu::avx_dispatch!(self.forces_avx(x, v, f), self.forces_impl(x, v, f))
     }
 
     /// Compiled with AVX enabled (see [`crate::cpu`]: the same bits).
