@@ -208,6 +208,8 @@ pub struct CoupledModel {
     /// Scratch sin(kπx/L) up to the largest of the three mode counts: the vertical and lateral
     /// rail beams span the same window, so one recurrence gives all three shapes.
     phi_all: Vec<f64>,
+    /// Scratch of the track force routines (so that they inline into this model's CPU path).
+    track_scratch: Vec<f64>,
     /// Set by [`Dynamics::forces`] when a bearing force is non-finite or absurd.
     bearing_fault: Option<BearingFault>,
     /// The lateral creep damper of each wheel ([bogie][axle][side] flattened), updated by every
@@ -320,6 +322,7 @@ impl CoupledModel {
             phi_y: vec![0.0; track_l.bending.modes()],
             phi_t: vec![0.0; track_l.torsion.modes()],
             phi_all: vec![0.0; track_v.modes().max(ny).max(nt)],
+            track_scratch: vec![0.0; track_v.scratch_len().max(track_l.scratch_len())],
             layout,
             bearing,
             track_v,
@@ -496,11 +499,12 @@ impl CoupledModel {
         for i in 0..2 {
             for r in 0..2 {
                 let o = self.v_off[i][r];
+                let buf = &mut self.track_scratch;
                 self.track_v
-                    .forces(&x[o..o + nv], &v[o..o + nv], &mut f[o..o + nv]);
+                    .forces_with(&x[o..o + nv], &v[o..o + nv], &mut f[o..o + nv], buf);
                 let o = self.l_off[i][r];
                 self.track_l
-                    .forces(&x[o..o + nl], &v[o..o + nl], &mut f[o..o + nl]);
+                    .forces_with(&x[o..o + nl], &v[o..o + nl], &mut f[o..o + nl], buf);
             }
         }
         let geo = self.layout.geo;

@@ -139,51 +139,32 @@ impl ImplicitDamper {
         }
     }
 
-    /// gᵀ M⁻¹ g: the inverse of the effective mass the damper acts on, 1/kg.
+    /// gᵀ M⁻¹ g: the inverse of the effective mass the damper acts on, 1/kg. The block's sum
+    /// runs on four accumulators (as [`Self::dot`]): a single sum of a few hundred terms is one
+    /// chain of dependent adds, and eight of them per step cost 3 % of a coupled-model step.
+    #[inline(always)]
     pub fn inverse_mass(&self, inv_m: &[f64]) -> f64 {
         let head: f64 = self.head.iter().map(|&(i, g)| g * g * inv_m[i]).sum();
         let b = &inv_m[self.block_start..self.block_start + self.block.len()];
-        head + self
-            .block
-            .iter()
-            .zip(b)
-            .map(|(g, im)| g * g * im)
-            .sum::<f64>()
+        let mut acc = [0.0; 4];
+        let (mut cg, mut cm) = (self.block.chunks_exact(4), b.chunks_exact(4));
+        for (g, im) in (&mut cg).zip(&mut cm) {
+            for k in 0..4 {
+                acc[k] += g[k] * g[k] * im[k];
+            }
+        }
+        let mut s = head;
+        for (g, im) in cg.remainder().iter().zip(cm.remainder()) {
+            s += g * g * im;
+        }
+        s + (acc[0] + acc[1]) + (acc[2] + acc[3])
     }
 
-    /// [`Self::inverse_mass`] of every damper, into `out`: the same numbers, with each sum in
-    /// its own order, but four dampers' sums advancing side by side when their blocks have one
-    /// length (a single sum of a few hundred terms is one chain of dependent adds, 8 of them
-    /// cost about 4 % of a coupled-model step).
+    /// [`Self::inverse_mass`] of every damper, into `out`.
     #[inline(always)]
     pub fn inverse_masses(dampers: &[ImplicitDamper], inv_m: &[f64], out: &mut Vec<f64>) {
         out.clear();
-        for chunk in dampers.chunks(4) {
-            let n = chunk[0].block.len();
-            let Ok(four) = <&[ImplicitDamper; 4]>::try_from(chunk) else {
-                out.extend(chunk.iter().map(|d| d.inverse_mass(inv_m)));
-                continue;
-            };
-            if four.iter().any(|d| d.block.len() != n) {
-                out.extend(four.iter().map(|d| d.inverse_mass(inv_m)));
-                continue;
-            }
-            let g = four.each_ref().map(|d| &d.block[..n]);
-            let im = four
-                .each_ref()
-                .map(|d| &inv_m[d.block_start..d.block_start + n]);
-            // As `Iterator::sum` folds: from −0.0, in block order.
-            let mut sum = [-0.0f64; 4];
-            for k in 0..n {
-                for l in 0..4 {
-                    sum[l] += g[l][k] * g[l][k] * im[l][k];
-                }
-            }
-            for (d, s) in four.iter().zip(sum) {
-                let head: f64 = d.head.iter().map(|&(i, g)| g * g * inv_m[i]).sum();
-                out.push(head + s);
-            }
-        }
+        out.extend(dampers.iter().map(|d| d.inverse_mass(inv_m)));
     }
 
     /// w ← (I + dt c M⁻¹ g gᵀ)⁻¹ w for the given gᵀM⁻¹g (the reference for
@@ -1078,19 +1059,14 @@ mod tests {
             let a0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
             let b0: Vec<f64> = (0..n).map(|i| (i as f64 * 1.1).cos()).collect();
             let gmg = d.inverse_mass(&inv_m);
-            // Four (and five, with a remainder) dampers' sums side by side: the same bits.
-            let mut many = vec![d.clone(); 5];
-            for (k, m) in many.iter_mut().enumerate() {
-                m.block_start = k.min(5);
-                m.block.iter_mut().for_each(|g| *g *= 1.0 + k as f64);
-            }
-            let mut side = Vec::new();
-            ImplicitDamper::inverse_masses(&many, &inv_m[..], &mut side);
-            let single: Vec<f64> = many.iter().map(|m| m.inverse_mass(&inv_m)).collect();
-            assert_eq!(
-                side.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-                single.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
-            );
+            // The four-accumulator sum against a plain one: to rounding.
+            let plain: f64 = d.head.iter().map(|&(i, g)| g * g * inv_m[i]).sum::<f64>()
+                + d.block
+                    .iter()
+                    .enumerate()
+                    .map(|(k, g)| g * g * inv_m[4 + k])
+                    .sum::<f64>();
+            assert!((gmg - plain).abs() <= 1e-14 * plain, "{gmg} vs {plain}");
             let (mut a1, mut b1) = (a0.clone(), b0.clone());
             d.apply_inverse(4e-5, &inv_m, gmg, &mut a1);
             d.apply_inverse(4e-5, &inv_m, gmg, &mut b1);

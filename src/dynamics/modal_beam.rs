@@ -313,21 +313,6 @@ pub struct SupportGrid {
     block_start: [Vec<(usize, usize)>; 2],
 }
 
-/// Where each mode of a beam goes among the folded coefficients of a [`SupportGrid`].
-#[derive(Debug, Clone)]
-pub struct ModeFold {
-    /// Permuted folded index of mode k (0-based k), and its sign (±1, or 0 for modes with a node
-    /// at every support).
-    index: Vec<usize>,
-    sign: Vec<f64>,
-    /// The same map gathered by folded coefficient: the modes of permuted position p are
-    /// `gather_k[gather_start[p]..gather_start[p + 1]]` (increasing k) with signs
-    /// `gather_sign[..]`; modes with sign 0 are left out.
-    gather_start: Vec<usize>,
-    gather_k: Vec<usize>,
-    gather_sign: Vec<f64>,
-}
-
 impl SupportGrid {
     /// Supports at (s + ½) L/S, s = 0..S.
     pub fn new(supports: usize) -> Self {
@@ -382,93 +367,132 @@ impl SupportGrid {
         }
     }
 
-    /// Permuted position of j (1..S).
-    fn p_of(&self, j: usize) -> usize {
-        if j % 2 == 1 {
-            (j - 1) / 2
-        } else {
-            self.n_odd + j / 2 - 1
-        }
-    }
-
     pub fn supports(&self) -> usize {
         self.supports
     }
 
-    /// The folding of `modes` modes (k = 1..modes) onto this grid.
-    pub fn fold_for(&self, modes: usize) -> ModeFold {
-        let s2 = 2 * self.supports;
-        let mut index = Vec::with_capacity(modes);
-        let mut sign = Vec::with_capacity(modes);
-        for k in 1..=modes {
-            let (m, r) = (k / s2, k % s2);
-            if r == 0 {
-                index.push(0);
-                sign.push(0.0);
-                continue;
-            }
-            let j = if r <= self.supports { r } else { s2 - r };
-            index.push(self.p_of(j));
-            sign.push(if m % 2 == 0 { 1.0 } else { -1.0 });
-        }
-        let mut gather_start = vec![0];
-        let (mut gather_k, mut gather_sign) = (Vec::new(), Vec::new());
-        for p in 0..self.supports {
-            for k in 0..modes {
-                if index[k] == p && sign[k] != 0.0 {
-                    gather_k.push(k);
-                    gather_sign.push(sign[k]);
-                }
-            }
-            gather_start.push(gather_k.len());
-        }
-        ModeFold {
-            index,
-            sign,
-            gather_start,
-            gather_k,
-            gather_sign,
+    /// Σ_s sin²(j θ_s) for the folded coefficient j (1..S): S/2 for j < S, S for j = S
+    /// (sin(S θ_s) = ±1). The table is orthogonal, Σ_s sin(j θ_s) sin(j' θ_s) = 0 for j ≠ j'
+    /// (the DST-II basis), so a support law that is the same at every support and depends only
+    /// on the rail's own motion there (the lateral fastener on fixed ground) acts on each
+    /// folded coefficient alone: the modal forces of w ↦ k w are k · gram(j) · q̃_j, with no
+    /// transform to the supports and back (see [`crate::dynamics::track_lateral`]).
+    pub fn gram(&self, j: usize) -> f64 {
+        debug_assert!((1..=self.supports).contains(&j));
+        if j == self.supports {
+            self.supports as f64
+        } else {
+            0.5 * self.supports as f64
         }
     }
 
-    /// Folded coefficients (permuted order, length S) of R modal vectors `q[r]` at once,
-    /// interleaved: `out[p][r] = Σ ±q[r][k]` over the modes k that fold onto p, in increasing k.
+    /// Folded coefficients of one modal vector in natural order: `out[j − 1] = Σ ±q[k − 1]`
+    /// over the modes k that fold onto j (j = 1..S), summed from 0 in increasing k.
     ///
-    /// Gathered per coefficient, so each sum stays in a register (scattering mode by mode into
-    /// the output chains every add through memory).
-    #[inline]
-    pub fn fold<const R: usize>(&self, f: &ModeFold, q: [&[f64]; R], out: &mut [[f64; R]]) {
-        crate::cpu::avx_dispatch!(
-            self.fold_avx::<R>(f, q, out),
-            self.fold_impl::<R>(f, q, out)
-        )
-    }
-
-    /// Compiled with AVX enabled (see [`crate::cpu`]: the same bits).
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    unsafe fn fold_avx<const R: usize>(&self, f: &ModeFold, q: [&[f64]; R], out: &mut [[f64; R]]) {
-        self.fold_impl::<R>(f, q, out)
-    }
-
+    /// The modes fold in runs: k = 2Sm + r gives j = r for r = 1..S (ascending) and
+    /// j = 2S − r for r = S + 1..2S − 1 (descending), with the sign (−1)^m, and the mode
+    /// r = 0 has a node at every support. So the fold is a few contiguous (or reversed)
+    /// vector adds, no index table.
     #[inline(always)]
-    fn fold_impl<const R: usize>(&self, f: &ModeFold, q: [&[f64]; R], out: &mut [[f64; R]]) {
-        let n = f.index.len();
-        let q = q.map(|v| &v[..n]);
-        for (o, w) in out.iter_mut().zip(f.gather_start.windows(2)) {
-            let (ks, sg) = (&f.gather_k[w[0]..w[1]], &f.gather_sign[w[0]..w[1]]);
-            let mut acc = [0.0f64; R];
-            for (&k, &sg) in ks.iter().zip(sg) {
-                for r in 0..R {
-                    acc[r] += sg * q[r][k];
-                }
+    pub fn fold_natural(&self, q: &[f64], out: &mut [f64]) {
+        let sn = self.supports;
+        let out = &mut out[..sn];
+        out.fill(0.0);
+        self.for_each_run(q.len(), |k0, len, ascending, positive| {
+            let q = &q[k0..k0 + len];
+            match (ascending, positive) {
+                (true, true) => out[..len].iter_mut().zip(q).for_each(|(o, x)| *o += x),
+                (true, false) => out[..len].iter_mut().zip(q).for_each(|(o, x)| *o -= x),
+                (false, true) => out[sn - 1 - len..sn - 1]
+                    .iter_mut()
+                    .rev()
+                    .zip(q)
+                    .for_each(|(o, x)| *o += x),
+                (false, false) => out[sn - 1 - len..sn - 1]
+                    .iter_mut()
+                    .rev()
+                    .zip(q)
+                    .for_each(|(o, x)| *o -= x),
             }
-            *o = acc;
+        });
+    }
+
+    /// `f[k − 1] −= ±ft[j − 1]` for every mode k = 1..f.len() that folds onto j, with `ft` in
+    /// natural order (the transpose of [`SupportGrid::fold_natural`]); modes with a node at
+    /// every support are left as they are.
+    #[inline(always)]
+    pub fn unfold_natural_sub(&self, ft: &[f64], f: &mut [f64]) {
+        let sn = self.supports;
+        let ft = &ft[..sn];
+        self.for_each_run(f.len(), |k0, len, ascending, positive| {
+            let f = &mut f[k0..k0 + len];
+            match (ascending, positive) {
+                (true, true) => f.iter_mut().zip(&ft[..len]).for_each(|(o, x)| *o -= x),
+                (true, false) => f.iter_mut().zip(&ft[..len]).for_each(|(o, x)| *o += x),
+                (false, true) => f
+                    .iter_mut()
+                    .zip(ft[sn - 1 - len..sn - 1].iter().rev())
+                    .for_each(|(o, x)| *o -= x),
+                (false, false) => f
+                    .iter_mut()
+                    .zip(ft[sn - 1 - len..sn - 1].iter().rev())
+                    .for_each(|(o, x)| *o += x),
+            }
+        });
+    }
+
+    /// The runs of [`SupportGrid::fold_natural`] for `modes` modes, in increasing k:
+    /// `run(first 0-based mode, length, ascending j, sign +)`.
+    #[inline(always)]
+    fn for_each_run(&self, modes: usize, mut run: impl FnMut(usize, usize, bool, bool)) {
+        let sn = self.supports;
+        let (mut k0, mut positive) = (0, true);
+        while k0 < modes {
+            let len = (modes - k0).min(sn);
+            run(k0, len, true, positive);
+            k0 += len;
+            let len = modes.saturating_sub(k0).min(sn - 1);
+            if len > 0 {
+                run(k0, len, false, positive);
+            }
+            // Skip the mode k = 2S(m + 1): a node at every support.
+            k0 += len + 1;
+            positive = !positive;
+        }
+    }
+
+    /// Natural-order vectors ([`SupportGrid::fold_natural`]) in the permuted, interleaved
+    /// layout of [`SupportGrid::to_supports`]: `out[p][r] = nat[r][j_p − 1]`, odd j first.
+    #[inline(always)]
+    pub fn permute<const R: usize>(&self, nat: [&[f64]; R], out: &mut [[f64; R]]) {
+        let (odd, even) = out[..self.supports].split_at_mut(self.n_odd);
+        for (p, o) in odd.iter_mut().enumerate() {
+            for r in 0..R {
+                o[r] = nat[r][2 * p];
+            }
+        }
+        for (p, o) in even.iter_mut().enumerate() {
+            for r in 0..R {
+                o[r] = nat[r][2 * p + 1];
+            }
+        }
+    }
+
+    /// The inverse of [`SupportGrid::permute`] for one vector: permuted `ft` (as
+    /// [`SupportGrid::from_supports`] writes it) into natural order.
+    #[inline(always)]
+    pub fn unpermute(&self, ft: &[f64], nat: &mut [f64]) {
+        let (odd, even) = ft[..self.supports].split_at(self.n_odd);
+        for (p, &v) in odd.iter().enumerate() {
+            nat[2 * p] = v;
+        }
+        for (p, &v) in even.iter().enumerate() {
+            nat[2 * p + 1] = v;
         }
     }
 
     /// Support values of R folded vectors at once: `w[r][s] = Σ_j sin(j θ_s) q̃[j][r]`, with
-    /// the folded vectors interleaved as [`SupportGrid::fold`] writes them (`q` has length S,
+    /// the folded vectors interleaved as [`SupportGrid::permute`] writes them (`q` has length S,
     /// `w[r]` length S).
     ///
     /// Register-blocked: [`LANES`] supports × R vectors of accumulators live in registers while
@@ -641,14 +665,6 @@ impl SupportGrid {
                 }
                 b0 += 1;
             }
-        }
-    }
-
-    /// Subtract the modal forces of folded forces `ft` from `f`: f_k −= ±F̃_j(k).
-    #[inline]
-    pub fn unfold_sub(&self, fold: &ModeFold, ft: &[f64], f: &mut [f64]) {
-        for ((fk, &p), &sg) in f.iter_mut().zip(&fold.index).zip(&fold.sign) {
-            *fk -= sg * ft[p];
         }
     }
 }
@@ -842,7 +858,6 @@ mod grid_tests {
             let beam = ModalBeam::new(BeamKind::Bending, length, 60.0, 1e6, 1.0, modes);
             assert_eq!(beam.modes(), modes);
             let g = SupportGrid::new(supports);
-            let fold = g.fold_for(modes);
             let q: Vec<f64> = (0..modes)
                 .map(|k| ((k * 37 % 11) as f64 - 5.0) * 1e-4)
                 .collect();
@@ -850,13 +865,16 @@ mod grid_tests {
                 .map(|s| (s as f64 * 0.7).sin() * 1e3)
                 .collect();
             let mut w = vec![0.0; supports];
+            let mut nat = vec![0.0; supports];
             let mut qt = vec![[0.0]; supports];
-            g.fold(&fold, [&q], &mut qt);
+            g.fold_natural(&q, &mut nat);
+            g.permute([&nat], &mut qt);
             g.to_supports(&qt, [&mut w]);
             let mut ft = vec![0.0; supports];
             g.from_supports([&fs], [&mut ft]);
+            g.unpermute(&ft, &mut nat);
             let mut modal = vec![0.0; modes];
-            g.unfold_sub(&fold, &ft, &mut modal);
+            g.unfold_natural_sub(&nat, &mut modal);
             let mut phi = vec![0.0; modes];
             let mut direct_modal = vec![0.0; modes];
             for s in 0..supports {

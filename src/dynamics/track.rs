@@ -20,7 +20,7 @@
 //! e^(−βx) with 1/β ≈ 0.7 m, so ends placed ≥ 10 m from every wheel (e^(−14) ≈ 10⁻⁶) do not
 //! affect the response; [`TrackOptions`] states the margins.
 
-use super::modal_beam::{dot2, with_scratch, BeamKind, ModalBeam, ModeFold, SupportGrid};
+use super::modal_beam::{dot2, with_scratch, BeamKind, ModalBeam, SupportGrid};
 use crate::config::track::{FoundationSpec, KelvinSpec, TrackSpec};
 use nalgebra::{Complex, DMatrix, DVector};
 
@@ -91,7 +91,6 @@ pub struct VerticalTrack {
     shapes: Vec<f64>,
     /// Modal ↔ support transforms of the time stepper (see [`SupportGrid`]).
     grid: SupportGrid,
-    fold: ModeFold,
 }
 
 impl VerticalTrack {
@@ -137,7 +136,6 @@ impl VerticalTrack {
             beam.shapes(x, &mut shapes[s * n..(s + 1) * n]);
         }
         let grid = SupportGrid::new(opt.supports);
-        let fold = grid.fold_for(n);
         VerticalTrack {
             beam,
             spacing,
@@ -146,7 +144,6 @@ impl VerticalTrack {
             chain,
             shapes,
             grid,
-            fold,
         }
     }
 
@@ -278,27 +275,67 @@ impl VerticalTrack {
 
     #[inline(always)]
     fn forces_impl(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
+        with_scratch(self.scratch_len(), |buf| self.forces_with(x, v, f, buf))
+    }
+
+    /// Scratch values [`VerticalTrack::forces_with`] needs.
+    pub fn scratch_len(&self) -> usize {
+        7 * self.grid.supports()
+    }
+
+    /// [`VerticalTrack::forces`] with the caller's scratch (at least
+    /// [`VerticalTrack::scratch_len`] values), inlined into the caller's CPU path.
+    #[inline(always)]
+    pub fn forces_with(&self, x: &[f64], v: &[f64], f: &mut [f64], buf: &mut [f64]) {
         let n = self.modes();
-        for k in 0..n {
-            f[k] = -self.beam.modal_stiffness[k] * x[k];
+        for ((f, k), x) in f[..n].iter_mut().zip(&self.beam.modal_stiffness).zip(x) {
+            *f = -k * x;
         }
         let g = &self.grid;
         let sn = g.supports();
-        with_scratch(5 * sn, |buf| {
-            let (q, w) = buf.split_at_mut(2 * sn);
-            // Folded displacement and velocity, interleaved per coefficient.
-            let q = q.as_chunks_mut::<2>().0;
-            let (w, rest) = w.split_at_mut(sn);
-            let (wd, ft) = rest.split_at_mut(sn);
-            g.fold(&self.fold, [&x[..n], &v[..n]], q);
-            g.to_supports(q, [w, wd]);
+        let (q, buf) = buf.split_at_mut(2 * sn);
+        // Folded displacement and velocity, permuted and interleaved per coefficient.
+        let q = q.as_chunks_mut::<2>().0;
+        let (w, buf) = buf.split_at_mut(sn);
+        let (wd, buf) = buf.split_at_mut(sn);
+        let (ft, buf) = buf.split_at_mut(sn);
+        let (nat, nat_d) = buf[..2 * sn].split_at_mut(sn);
+        g.fold_natural(&x[..n], nat);
+        g.fold_natural(&v[..n], nat_d);
+        g.permute([nat, nat_d], q);
+        g.to_supports(q, [w, wd]);
+        if self.chain_masses.len() == 1 {
+            // One mass per support (the slab): the loop of `chain_forces` over contiguous
+            // state, the same operations in the same order.
+            let (k0, c0, k1, c1) = (
+                self.chain[0].k,
+                self.chain[0].c,
+                self.chain[1].k,
+                self.chain[1].c,
+            );
+            let (z, zd) = (&x[n..n + sn], &v[n..n + sn]);
+            for ((((w, &wd), &z), &zd), fs) in w
+                .iter_mut()
+                .zip(wd.iter())
+                .zip(z)
+                .zip(zd)
+                .zip(f[n..n + sn].iter_mut())
+            {
+                let pad = k0 * (*w - z) + c0 * (wd - zd);
+                let fe = k1 * (z - 0.0) + c1 * (zd - 0.0);
+                *fs = pad - fe;
+                // The pad force, into w.
+                *w = pad;
+            }
+        } else {
             for s in 0..sn {
                 // The pad force, into w.
                 w[s] = self.chain_forces(s, w[s], wd[s], x, v, f);
             }
-            g.from_supports([w], [ft]);
-            g.unfold_sub(&self.fold, ft, &mut f[..n]);
-        });
+        }
+        g.from_supports([w], [ft]);
+        g.unpermute(ft, nat);
+        g.unfold_natural_sub(nat, &mut f[..n]);
     }
 
     /// Forces of support `s`'s chain for rail displacement `w` and velocity `wd` there: writes

@@ -12,7 +12,7 @@
 //! on rigid ground); no coupling of lateral bending and torsion inside the beam other than through
 //! the forces' lever arms; no warping torsion (its stiffness matters above ~2 kHz for this rail).
 
-use super::modal_beam::{dot2, with_scratch, BeamKind, ModalBeam, ModeFold, SupportGrid};
+use super::modal_beam::{dot2, with_scratch, BeamKind, ModalBeam, SupportGrid};
 use super::track::{Kelvin, TrackOptions};
 use crate::config::track::TrackSpec;
 
@@ -32,8 +32,6 @@ pub struct LateralTrack {
     pub h_head: f64,
     /// Modal ↔ support transforms (supports at (i + ½)·spacing, see [`SupportGrid`]).
     grid: SupportGrid,
-    fold_y: ModeFold,
-    fold_t: ModeFold,
 }
 
 impl LateralTrack {
@@ -63,8 +61,6 @@ impl LateralTrack {
             .map(|i| (i as f64 + 0.5) * spacing)
             .collect();
         let grid = SupportGrid::new(opt.supports);
-        let fold_y = grid.fold_for(bending.modes());
-        let fold_t = grid.fold_for(torsion.modes());
         LateralTrack {
             bending,
             torsion,
@@ -78,8 +74,6 @@ impl LateralTrack {
             h_foot: r.foot_below_shear_centre_m,
             h_head: r.head_above_shear_centre_m,
             grid,
-            fold_y,
-            fold_t,
         }
     }
 
@@ -97,9 +91,9 @@ impl LateralTrack {
         m
     }
 
-    /// Internal and support forces of one rail (overwrites `f`). The support displacements and
-    /// the modal forces of the support forces go through the folded transforms of
-    /// [`SupportGrid`]: O(supports² + modes) instead of O(supports × modes), no allocation.
+    /// Internal and support forces of one rail (overwrites `f`), on the folded coefficients of
+    /// [`SupportGrid`], where the support laws are diagonal: O(supports + modes) instead of
+    /// O(supports × modes), no allocation.
     pub fn forces(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
         crate::cpu::avx_dispatch!(self.forces_avx(x, v, f), self.forces_impl(x, v, f))
     }
@@ -113,46 +107,60 @@ impl LateralTrack {
 
     #[inline(always)]
     fn forces_impl(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
+        with_scratch(self.scratch_len(), |buf| self.forces_with(x, v, f, buf))
+    }
+
+    /// Scratch values [`LateralTrack::forces_with`] needs.
+    pub fn scratch_len(&self) -> usize {
+        6 * self.grid.supports()
+    }
+
+    /// [`LateralTrack::forces`] with the caller's scratch (at least
+    /// [`LateralTrack::scratch_len`] values), inlined into the caller's CPU path.
+    #[inline(always)]
+    pub fn forces_with(&self, x: &[f64], v: &[f64], f: &mut [f64], buf: &mut [f64]) {
         let (ny, nt) = (self.bending.modes(), self.torsion.modes());
-        let (xy, xt) = x.split_at(ny);
-        let (vy, vt) = v.split_at(ny);
-        let (fy, ft) = f.split_at_mut(ny);
-        for k in 0..ny {
-            fy[k] = -self.bending.modal_stiffness[k] * xy[k];
+        let (xy, xt) = x[..ny + nt].split_at(ny);
+        let (vy, vt) = v[..ny + nt].split_at(ny);
+        let (fy, ft) = f[..ny + nt].split_at_mut(ny);
+        for ((f, k), x) in fy.iter_mut().zip(&self.bending.modal_stiffness).zip(xy) {
+            *f = -k * x;
         }
-        for k in 0..nt {
-            ft[k] = -self.torsion.modal_stiffness[k] * xt[k];
+        for ((f, k), x) in ft.iter_mut().zip(&self.torsion.modal_stiffness).zip(xt) {
+            *f = -k * x;
         }
         let g = &self.grid;
         let sn = g.supports();
-        with_scratch(8 * sn, |buf| {
-            let (q, w) = buf.split_at_mut(4 * sn);
-            // Folded bending and torsion coordinates, displacement and velocity interleaved.
-            let (qb, qr) = q.split_at_mut(2 * sn);
-            let (qb, qr) = (qb.as_chunks_mut::<2>().0, qr.as_chunks_mut::<2>().0);
-            g.fold(&self.fold_y, [&xy[..ny], &vy[..ny]], qb);
-            g.fold(&self.fold_t, [&xt[..nt], &vt[..nt]], qr);
-            let (y, w) = w.split_at_mut(sn);
-            let (yd, w) = w.split_at_mut(sn);
-            let (th, thd) = w.split_at_mut(sn);
-            g.to_supports(qb, [y, yd]);
-            g.to_supports(qr, [th, thd]);
-            let (qy, qt) = q[..2 * sn].split_at_mut(sn);
-            // Support forces (into y) and moments (into th), per support.
-            for s in 0..sn {
-                // Fastener at the foot: force on the rail −F, moment about the shear centre
-                // −h_f F.
-                let foot = y[s] + self.h_foot * th[s];
-                let foot_d = yd[s] + self.h_foot * thd[s];
-                let fl = self.fastener.k * foot + self.fastener.c * foot_d;
-                let m = self.h_foot * fl + self.roll_pad.k * th[s] + self.roll_pad.c * thd[s];
-                y[s] = fl;
-                th[s] = m;
-            }
-            g.from_supports([y, th], [qy, qt]);
-            g.unfold_sub(&self.fold_y, qy, fy);
-            g.unfold_sub(&self.fold_t, qt, ft);
-        });
+        let (y, buf) = buf.split_at_mut(sn);
+        let (yd, buf) = buf.split_at_mut(sn);
+        let (th, buf) = buf.split_at_mut(sn);
+        let (thd, buf) = buf.split_at_mut(sn);
+        let (qy, buf) = buf.split_at_mut(sn);
+        let qt = &mut buf[..sn];
+        // Folded bending and torsion coordinates (natural order j = 1..S).
+        g.fold_natural(xy, y);
+        g.fold_natural(vy, yd);
+        g.fold_natural(xt, th);
+        g.fold_natural(vt, thd);
+        // The support laws are the same at every support and act on fixed ground, so on the
+        // orthogonal sine table they act on each folded coefficient alone
+        // ([`SupportGrid::gram`]): the fastener force and the moment about the shear centre of
+        // the support motion sin(j θ_s) (q̃_j, q̃_j'), times Σ_s sin²(j θ_s).
+        let (hf, kf, cf) = (self.h_foot, self.fastener.k, self.fastener.c);
+        let (kr, cr) = (self.roll_pad.k, self.roll_pad.c);
+        let law = |y: f64, yd: f64, th: f64, thd: f64, gram: f64| {
+            let fl = kf * (y + hf * th) + cf * (yd + hf * thd);
+            let m = hf * fl + kr * th + cr * thd;
+            (gram * fl, gram * m)
+        };
+        let half = g.gram(1);
+        for j in 0..sn - 1 {
+            (qy[j], qt[j]) = law(y[j], yd[j], th[j], thd[j], half);
+        }
+        let l = sn - 1;
+        (qy[l], qt[l]) = law(y[l], yd[l], th[l], thd[l], g.gram(sn));
+        g.unfold_natural_sub(qy, fy);
+        g.unfold_natural_sub(qt, ft);
     }
 
     /// [`LateralTrack::forces`] the direct way, summing over every support and mode with the

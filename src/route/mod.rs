@@ -41,8 +41,12 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// shifted sideways with their wheelsets (the converged equilibrium moves within its tolerance);
 /// 7 = the static solve's Jacobian takes the rail windows' columns from their linear stiffness
 /// and one difference per wheel–rail projection, and condenses the windows onto those
-/// projections (`dynamics::static_jacobian`): same equilibrium within its tolerance, 7× faster.
-pub const MODEL_REVISION: u32 = 7;
+/// projections (`dynamics::static_jacobian`): same equilibrium within its tolerance, 7× faster;
+/// 8 = the lateral rail's fastener and roll-pad forces are applied on the folded sine
+/// coefficients, where the orthogonal support table makes them diagonal
+/// (`SupportGrid::gram`), instead of by transforms to the supports and back: an exact identity,
+/// so results move at rounding level only.
+pub const MODEL_REVISION: u32 = 8;
 
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {
