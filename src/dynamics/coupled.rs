@@ -201,12 +201,11 @@ pub struct CoupledModel {
     pub journal_moments: [[f64; 2]; 8],
     /// Outer-raceway position numbers, −Z/2..Z/2.
     positions: Vec<i64>,
-    /// Scratch mode shapes.
-    phi_v: Vec<f64>,
-    phi_y: Vec<f64>,
-    phi_t: Vec<f64>,
+    /// Mode counts of the vertical, lateral-bending and torsion rail beams.
+    phi_len: [usize; 3],
     /// Scratch sin(kπx/L) up to the largest of the three mode counts: the vertical and lateral
-    /// rail beams span the same window, so one recurrence gives all three shapes.
+    /// rail beams span the same window, so one recurrence gives all three shapes (each its
+    /// leading `phi_len` values).
     phi_all: Vec<f64>,
     /// Scratch of the track force routines (so that they inline into this model's CPU path).
     track_scratch: Vec<f64>,
@@ -318,9 +317,7 @@ impl CoupledModel {
             dampers,
             implicit_creep: true,
             positions,
-            phi_v: vec![0.0; track_v.modes()],
-            phi_y: vec![0.0; track_l.bending.modes()],
-            phi_t: vec![0.0; track_l.torsion.modes()],
+            phi_len: [track_v.modes(), ny, nt],
             phi_all: vec![0.0; track_v.modes().max(ny).max(nt)],
             track_scratch: vec![0.0; track_v.scratch_len().max(track_l.scratch_len())],
             layout,
@@ -607,19 +604,20 @@ impl CoupledModel {
                 let y_curve = 0.5 * kappa * x_car * x_car;
                 // One recurrence for the three beams of the window's length.
                 self.track_v.beam.shapes_up_to(xw, &mut self.phi_all);
-                for phi in [&mut self.phi_v, &mut self.phi_y, &mut self.phi_t] {
-                    let n = phi.len();
-                    phi.copy_from_slice(&self.phi_all[..n]);
-                }
-                let ny = self.track_l.bending.modes();
+                let [nvm, ny, nt] = self.phi_len;
+                let (phi_v, phi_y, phi_t) = (
+                    &self.phi_all[..nvm],
+                    &self.phi_all[..ny],
+                    &self.phi_all[..nt],
+                );
                 for (s, &side) in SIDE_SIGN.iter().enumerate() {
                     let ov = self.v_off[i][s];
                     let ol = self.l_off[i][s];
                     // Multi-accumulator dot products (a single accumulator is one long
                     // dependent chain of adds).
-                    let w_rail = dot1(&self.phi_v, &x[ov..]);
-                    let (y_rail, yd_rail) = dot2(&self.phi_y, &x[ol..], &v[ol..]);
-                    let (th_rail, thd_rail) = dot2(&self.phi_t, &x[ol + ny..], &v[ol + ny..]);
+                    let w_rail = dot1(phi_v, &x[ov..]);
+                    let (y_rail, yd_rail) = dot2(phi_y, &x[ol..], &v[ol..]);
+                    let (th_rail, thd_rail) = dot2(phi_t, &x[ol + ny..], &v[ol + ny..]);
                     let h = self.track_l.h_head;
                     let rc = [0.0, side * geo.b, -geo.wheel_radius];
                     let uc = point_motion(&qw, &rc);
@@ -663,10 +661,10 @@ impl CoupledModel {
                         0.0
                     };
                     let (gy, gt) = d.block.split_at_mut(ny);
-                    for (g, p) in gy.iter_mut().zip(&self.phi_y) {
+                    for (g, p) in gy.iter_mut().zip(phi_y) {
                         *g = -p;
                     }
-                    for (g, p) in gt.iter_mut().zip(&self.phi_t) {
+                    for (g, p) in gt.iter_mut().zip(phi_t) {
                         *g = h * p;
                     }
                     self.normal_force[i][j][s] = n;
@@ -680,14 +678,13 @@ impl CoupledModel {
                     }
                     // Reactions on the rail: vertical −N; lateral −F_y at the head, which also
                     // twists the rail by +h F_y about its shear centre.
-                    for (fk, p) in f[ov..ov + self.phi_v.len()].iter_mut().zip(&self.phi_v) {
+                    for (fk, p) in f[ov..ov + nvm].iter_mut().zip(phi_v) {
                         *fk -= n * p;
                     }
-                    for (fk, p) in f[ol..ol + ny].iter_mut().zip(&self.phi_y) {
+                    for (fk, p) in f[ol..ol + ny].iter_mut().zip(phi_y) {
                         *fk -= fy * p;
                     }
-                    let nt = self.phi_t.len();
-                    for (fk, p) in f[ol + ny..ol + ny + nt].iter_mut().zip(&self.phi_t) {
+                    for (fk, p) in f[ol + ny..ol + ny + nt].iter_mut().zip(phi_t) {
                         *fk += h * fy * p;
                     }
                 }
@@ -772,13 +769,13 @@ impl Dynamics for CoupledModel {
                 let xw = self.wheel_window_x(i, j, 0.0);
                 self.track_v.beam.shapes_up_to(xw, &mut self.phi_all);
                 let mut dv = vec![0.0; nv + nl];
-                let n_v = self.phi_v.len();
+                let n_v = self.phi_len[0];
                 dv[..n_v].copy_from_slice(&self.phi_all[..n_v]);
                 let mut dl = vec![0.0; nv + nl];
                 dl[nv..nv + ny].copy_from_slice(&self.phi_all[..ny]);
                 for (d, p) in dl[nv + ny..]
                     .iter_mut()
-                    .zip(&self.phi_all[..self.phi_t.len()])
+                    .zip(&self.phi_all[..self.phi_len[2]])
                 {
                     *d = -h * p;
                 }

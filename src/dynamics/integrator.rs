@@ -163,8 +163,11 @@ impl ImplicitDamper {
     /// [`Self::inverse_mass`] of every damper, into `out`.
     #[inline(always)]
     pub fn inverse_masses(dampers: &[ImplicitDamper], inv_m: &[f64], out: &mut Vec<f64>) {
+        // A plain loop: `extend(map(..))` compiled as a separate (non-AVX) function.
         out.clear();
-        out.extend(dampers.iter().map(|d| d.inverse_mass(inv_m)));
+        for d in dampers {
+            out.push(d.inverse_mass(inv_m));
+        }
     }
 
     /// w ← (I + dt c M⁻¹ g gᵀ)⁻¹ w for the given gᵀM⁻¹g (the reference for
