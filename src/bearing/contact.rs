@@ -735,10 +735,21 @@ impl BearingModel {
         let mut f = [0.0; 3];
         let mut m = [0.0; 2];
         let mut kmat = [[0.0; 3]; 3];
+        // The rows' cages usually share one angle (the dynamics core passes the same): one
+        // sin_cos then.
+        let first = cage_angle[0].sin_cos();
+        let cage_sin_cos = [
+            first,
+            if cage_angle[1].to_bits() == cage_angle[0].to_bits() {
+                first
+            } else {
+                cage_angle[1].sin_cos()
+            },
+        ];
         for row in 0..2 {
             let lever = self.tilt_lever[row];
             let a_k = self.row_axial[row];
-            let (sc, cc) = cage_angle[row].sin_cos();
+            let (sc, cc) = cage_sin_cos[row];
             let s_ax = ROW_AXIAL_SIGN[row];
             let axial_part = s_ax * d.axial * self.sin_e - self.normal_clearance;
             let axial_rate = d_dot.map_or(0.0, |v| s_ax * v.axial * self.sin_e);

@@ -1004,7 +1004,9 @@ impl CoupledModel {
         };
         let cage = super::axlebox::CAGE_SIGN[side] * self.cage_angle(t) + offset;
         let j = ((p as f64 * pitch - cage) / pitch).round();
-        j.rem_euclid(z) as usize
+        // j is a whole number: the integer remainder is the float one (`f64::rem_euclid` is a
+        // libm fmod call, 2 % of a step with 17 positions × 16 rows per step).
+        (j as i64).rem_euclid(z as i64) as usize
     }
 
     /// Outer-raceway position numbers of the bearings, −Z/2..Z/2.
