@@ -201,7 +201,7 @@ impl RollerContactLaw {
     /// forwarding, which cost more than the iterations).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn solve_squeezed(
+    fn solve_squeezed<const AVX: bool>(
         &self,
         idx: &[usize],
         delta: &[f64],
@@ -220,7 +220,18 @@ impl RollerContactLaw {
             [0, 1, 2, 3].map(|l| start[lane(l)][0]),
             [0, 1, 2, 3].map(|l| start[lane(l)][1]),
         );
-        let (u, w, ok) = self.newton4(gather(delta), gather(beta), u0, w0);
+        let (u, w, ok) = if AVX {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: AVX = true only in the copy of the evaluation compiled with AVX, which
+            // runs after the run-time check (see `crate::cpu`).
+            unsafe {
+                self.newton4_avx(gather(delta), gather(beta), u0, w0)
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            unreachable!("AVX path on a non-x86-64 target")
+        } else {
+            self.newton4(gather(delta), gather(beta), u0, w0)
+        };
         for (l, &j) in idx.iter().enumerate() {
             let (d, f) = (delta[j], f_rad[j]);
             let solved = if ok[l] {
@@ -241,7 +252,7 @@ impl RollerContactLaw {
     /// batched path of the bearing evaluation ([`Self::solve_squeezed`]), into `out`: for the
     /// bit-identity test.
     #[cfg(test)]
-    fn loads_warm4(
+    fn loads_warm4<const AVX: bool>(
         &self,
         delta: &[f64; 4],
         f_rad: &[f64; 4],
@@ -264,7 +275,7 @@ impl RollerContactLaw {
             idx.push(l);
         }
         if !idx.is_empty() {
-            self.solve_squeezed(&idx, delta, f_rad, &beta, &start, &warm_used, out, uw);
+            self.solve_squeezed::<AVX>(&idx, delta, f_rad, &beta, &start, &warm_used, out, uw);
         }
     }
 
@@ -324,6 +335,98 @@ impl RollerContactLaw {
             w.to_array(),
             std::array::from_fn(|l| failed & (1 << l) == 0),
         )
+    }
+
+    /// [`Self::newton4`] on one AVX register per quantity (`wide`'s four-lane type is two SSE2
+    /// registers in a baseline build, whatever the caller's target features): the same IEEE
+    /// operations lane by lane in the same order, so the same bits (tested).
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    #[inline]
+    unsafe fn newton4_avx(
+        &self,
+        delta: [f64; 4],
+        beta: [f64; 4],
+        u0: [f64; 4],
+        w0: [f64; 4],
+    ) -> ([f64; 4], [f64; 4], [bool; 4]) {
+        use std::arch::x86_64::*;
+        // SAFETY: AVX is enabled for this function; the loads and stores are of [f64; 4].
+        unsafe {
+            let load = |v: &[f64; 4]| _mm256_loadu_pd(v.as_ptr());
+            let (delta, beta) = (load(&delta), load(&beta));
+            let (mut u, mut w) = (load(&u0), load(&w0));
+            let all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+            let mut run = all;
+            let mut failed = _mm256_setzero_pd();
+            let a = _mm256_set1_pd(self.a);
+            let zero = _mm256_setzero_pd();
+            let one = _mm256_set1_pd(1.0);
+            let nine = _mm256_set1_pd(9.0);
+            let ten = _mm256_set1_pd(10.0);
+            let ninety = _mm256_set1_pd(90.0);
+            let ten_a = _mm256_set1_pd(10.0 * self.a);
+            let tol = _mm256_set1_pd(1e-9);
+            // |x|: clear the sign bit.
+            let abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+            for _ in 0..30 {
+                if _mm256_movemask_pd(run) == 0 {
+                    break;
+                }
+                let (u2, w2) = (_mm256_mul_pd(u, u), _mm256_mul_pd(w, w));
+                let (u4, w4) = (_mm256_mul_pd(u2, u2), _mm256_mul_pd(w2, w2));
+                let (u8, w8) = (_mm256_mul_pd(u4, u4), _mm256_mul_pd(w4, w4));
+                let (u9, w9) = (_mm256_mul_pd(u8, u), _mm256_mul_pd(w8, w));
+                let (u10, w10) = (_mm256_mul_pd(u9, u), _mm256_mul_pd(w9, w));
+                // g1 = u9 + w9 − δ; g2 = w10 − a u10 + β.
+                let g1 = _mm256_sub_pd(_mm256_add_pd(u9, w9), delta);
+                let g2 = _mm256_add_pd(_mm256_sub_pd(w10, _mm256_mul_pd(a, u10)), beta);
+                // 1 / (90 u8 w8 (w + a u)), multiplied left to right as in `newton4`.
+                let det = _mm256_mul_pd(
+                    _mm256_mul_pd(_mm256_mul_pd(ninety, u8), w8),
+                    _mm256_add_pd(w, _mm256_mul_pd(a, u)),
+                );
+                let inv_det = _mm256_div_pd(one, det);
+                // du = −(10 w9 g1 − 9 w8 g2) inv_det; dw = −(9 u8 g2 + 10a u9 g1) inv_det.
+                let neg = |x: __m256d| _mm256_xor_pd(x, _mm256_set1_pd(-0.0));
+                let du = _mm256_mul_pd(
+                    neg(_mm256_sub_pd(
+                        _mm256_mul_pd(_mm256_mul_pd(ten, w9), g1),
+                        _mm256_mul_pd(_mm256_mul_pd(nine, w8), g2),
+                    )),
+                    inv_det,
+                );
+                let dw = _mm256_mul_pd(
+                    neg(_mm256_add_pd(
+                        _mm256_mul_pd(_mm256_mul_pd(nine, u8), g2),
+                        _mm256_mul_pd(_mm256_mul_pd(ten_a, u9), g1),
+                    )),
+                    inv_det,
+                );
+                let (un, wn) = (_mm256_add_pd(u, du), _mm256_add_pd(w, dw));
+                let inside = _mm256_and_pd(
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(un, zero),
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(wn, zero),
+                );
+                failed = _mm256_or_pd(failed, _mm256_andnot_pd(inside, run));
+                run = _mm256_and_pd(run, inside);
+                u = _mm256_blendv_pd(u, un, run);
+                w = _mm256_blendv_pd(w, wn, run);
+                let done = _mm256_and_pd(
+                    _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_and_pd(du, abs_mask), _mm256_mul_pd(tol, u)),
+                    _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_and_pd(dw, abs_mask), _mm256_mul_pd(tol, w)),
+                );
+                run = _mm256_andnot_pd(done, run);
+            }
+            let failed = _mm256_movemask_pd(failed);
+            let (mut uo, mut wo) = ([0.0; 4], [0.0; 4]);
+            _mm256_storeu_pd(uo.as_mut_ptr(), u);
+            _mm256_storeu_pd(wo.as_mut_ptr(), w);
+            (uo, wo, std::array::from_fn(|l| failed & (1 << l) == 0))
+        }
     }
 
     /// Newton on `u⁹ + w⁹ = δ_n`, `w¹⁰ = a u¹⁰ − β` from `start`; None when an iterate leaves
@@ -689,7 +792,7 @@ impl BearingModel {
     ) {
         crate::cpu::avx_dispatch!(
             self.evaluate_tilted_avx(d, tilt, d_dot, cage_angle, op, with_stiffness, out),
-            self.evaluate_tilted_impl(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+            self.evaluate_tilted_impl::<false>(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
         )
     }
 
@@ -708,12 +811,12 @@ impl BearingModel {
         with_stiffness: bool,
         out: &mut BearingEvaluation,
     ) {
-        self.evaluate_tilted_impl(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+        self.evaluate_tilted_impl::<true>(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
     }
 
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn evaluate_tilted_impl(
+    fn evaluate_tilted_impl<const AVX: bool>(
         &self,
         d: &RingDisplacement,
         tilt: &RingTilt,
@@ -793,7 +896,7 @@ impl BearingModel {
             }
             // Pass 2: the squeezed rollers' contact laws, four at a time.
             for idx in squeezed[..n_squeezed].chunks(4) {
-                law.solve_squeezed(
+                law.solve_squeezed::<AVX>(
                     idx,
                     delta_s,
                     f_rad_s,
@@ -877,6 +980,12 @@ mod tests {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
+        // The portable four lanes, and the AVX copy where the CPU has AVX.
+        let mut paths = vec![false];
+        #[cfg(target_arch = "x86_64")]
+        if crate::cpu::avx_available() {
+            paths.push(true);
+        }
         let mut checked = 0;
         for case in 0..4000 {
             let n = 1 + case % 4;
@@ -910,20 +1019,31 @@ mod tests {
             let scalar: Vec<RollerLoad> = (0..n)
                 .map(|l| law.loads_warm(delta[l], f_rad[l], &mut scalar_uw[l]))
                 .collect();
-            let mut out = [RollerLoad::default(); 4];
-            law.loads_warm4(&delta, &f_rad, &mut uw, &mut out[..n]);
-            for l in 0..n {
-                let (a, b) = (scalar[l], out[l]);
-                let bits = |r: RollerLoad| [r.outer, r.inner, r.stiffness].map(|v| v.to_bits());
-                assert_eq!(bits(a), bits(b), "case {case} lane {l}: {a:?} vs {b:?}");
-                assert_eq!(
-                    scalar_uw[l].map(f64::to_bits),
-                    uw[l].map(f64::to_bits),
-                    "case {case} lane {l}: warm start"
-                );
-                checked += 1;
+            for &avx in &paths {
+                let mut uw = uw.clone();
+                let mut out = [RollerLoad::default(); 4];
+                if avx {
+                    law.loads_warm4::<true>(&delta, &f_rad, &mut uw, &mut out[..n]);
+                } else {
+                    law.loads_warm4::<false>(&delta, &f_rad, &mut uw, &mut out[..n]);
+                }
+                for l in 0..n {
+                    let (a, b) = (scalar[l], out[l]);
+                    let bits = |r: RollerLoad| [r.outer, r.inner, r.stiffness].map(|v| v.to_bits());
+                    assert_eq!(
+                        bits(a),
+                        bits(b),
+                        "case {case} lane {l} (AVX {avx}): {a:?} vs {b:?}"
+                    );
+                    assert_eq!(
+                        scalar_uw[l].map(f64::to_bits),
+                        uw[l].map(f64::to_bits),
+                        "case {case} lane {l} (AVX {avx}): warm start"
+                    );
+                    checked += 1;
+                }
             }
         }
-        assert_eq!(checked, 10000);
+        assert_eq!(checked, 10000 * paths.len());
     }
 }

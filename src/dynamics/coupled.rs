@@ -310,6 +310,7 @@ impl CoupledModel {
                     },
                     block_start: l_off[i][s],
                     block: vec![0.0; ny + nt],
+                    block_inverse_mass: None,
                 }
             })
             .collect();
@@ -667,6 +668,11 @@ impl CoupledModel {
                     for (g, p) in gt.iter_mut().zip(phi_t) {
                         *g = h * p;
                     }
+                    // gᵀM⁻¹g over the block: the modes of each beam share one modal mass.
+                    d.block_inverse_mass = Some(
+                        dot1(phi_y, phi_y) / self.track_l.bending.modal_mass
+                            + h * h * dot1(phi_t, phi_t) / self.track_l.torsion.modal_mass,
+                    );
                     self.normal_force[i][j][s] = n;
                     self.lateral_force[i][j][s] = fy;
                     apply(w, &rc, &[fx, fy, n], f);

@@ -49,6 +49,11 @@ pub struct ImplicitDamper {
     pub head: Vec<(usize, f64)>,
     pub block_start: usize,
     pub block: Vec<f64>,
+    /// Σ over the block of g² / m, when the system computes it as it fills the block (the
+    /// coupled model: its blocks are mode shapes on modes of one modal mass, so two dot
+    /// products it has at hand); `None`: the integrator sums it every step. Checked against
+    /// the sum to 1e-12 in builds with debug assertions.
+    pub block_inverse_mass: Option<f64>,
 }
 
 impl ImplicitDamper {
@@ -145,6 +150,27 @@ impl ImplicitDamper {
     #[inline(always)]
     pub fn inverse_mass(&self, inv_m: &[f64]) -> f64 {
         let head: f64 = self.head.iter().map(|&(i, g)| g * g * inv_m[i]).sum();
+        let block = match self.block_inverse_mass {
+            Some(block) => {
+                debug_assert!(
+                    {
+                        let sum = self.block_sum(inv_m);
+                        (block - sum).abs() <= 1e-12 * sum.abs()
+                    },
+                    "{}: the declared block inverse mass {block:e} is not the sum {:e}",
+                    self.name,
+                    self.block_sum(inv_m)
+                );
+                block
+            }
+            None => self.block_sum(inv_m),
+        };
+        head + block
+    }
+
+    /// Σ over the block of g² / m.
+    #[inline(always)]
+    fn block_sum(&self, inv_m: &[f64]) -> f64 {
         let b = &inv_m[self.block_start..self.block_start + self.block.len()];
         let mut acc = [0.0; 4];
         let (mut cg, mut cm) = (self.block.chunks_exact(4), b.chunks_exact(4));
@@ -153,7 +179,7 @@ impl ImplicitDamper {
                 acc[k] += g[k] * g[k] * im[k];
             }
         }
-        let mut s = head;
+        let mut s = 0.0;
         for (g, im) in cg.remainder().iter().zip(cm.remainder()) {
             s += g * g * im;
         }
@@ -1057,6 +1083,7 @@ mod tests {
                 block: (0..len)
                     .map(|k| ((k * 7 % 13) as f64 - 6.0) * 0.1)
                     .collect(),
+                block_inverse_mass: None,
             };
             let inv_m: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
             let a0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
@@ -1070,6 +1097,12 @@ mod tests {
                     .map(|(k, g)| g * g * inv_m[4 + k])
                     .sum::<f64>();
             assert!((gmg - plain).abs() <= 1e-14 * plain, "{gmg} vs {plain}");
+            // A declared block inverse mass replaces the block's sum.
+            let declared = ImplicitDamper {
+                block_inverse_mass: Some(d.block_sum(&inv_m)),
+                ..d.clone()
+            };
+            assert_eq!(declared.inverse_mass(&inv_m), gmg);
             let (mut a1, mut b1) = (a0.clone(), b0.clone());
             d.apply_inverse(4e-5, &inv_m, gmg, &mut a1);
             d.apply_inverse(4e-5, &inv_m, gmg, &mut b1);
@@ -1151,6 +1184,7 @@ mod tests {
                         head: vec![(0, 1.0)],
                         block_start: 0,
                         block: Vec::new(),
+                        block_inverse_mass: None,
                     }]
                 } else {
                     Vec::new()

@@ -154,8 +154,14 @@ impl LateralTrack {
             (gram * fl, gram * m)
         };
         let half = g.gram(1);
-        for j in 0..sn - 1 {
-            (qy[j], qt[j]) = law(y[j], yd[j], th[j], thd[j], half);
+        // Iterators, not indices: no bounds checks, so the loop vectorises.
+        for (((oy, ot), (&y, &yd)), (&th, &thd)) in qy[..sn - 1]
+            .iter_mut()
+            .zip(qt[..sn - 1].iter_mut())
+            .zip(y.iter().zip(yd.iter()))
+            .zip(th.iter().zip(thd.iter()))
+        {
+            (*oy, *ot) = law(y, yd, th, thd, half);
         }
         let l = sn - 1;
         (qy[l], qt[l]) = law(y[l], yd[l], th[l], thd[l], g.gram(sn));
