@@ -180,6 +180,16 @@ impl RollerContactLaw {
         }
     }
 
+    /// Rollers per call of [`Self::solve_squeezed`]: two groups of four on the AVX path.
+    #[inline(always)]
+    const fn squeezed_batch<const AVX: bool>() -> usize {
+        if AVX {
+            8
+        } else {
+            4
+        }
+    }
+
     /// Exact start for F_rad = 0: w = a^0.1 u, u⁹ (1 + a^0.9) = δ.
     #[inline]
     fn cold_start(&self, delta: f64) -> [f64; 2] {
@@ -212,26 +222,52 @@ impl RollerContactLaw {
         out: &mut [RollerLoad],
         uw: &mut [[f64; 2]],
     ) {
-        debug_assert!(!idx.is_empty() && idx.len() <= 4);
+        debug_assert!(!idx.is_empty() && idx.len() <= Self::squeezed_batch::<AVX>());
         // Missing lanes repeat the first roller; their results are dropped.
         let lane = |l: usize| idx[l.min(idx.len() - 1)];
-        let gather = |v: &[f64]| [v[lane(0)], v[lane(1)], v[lane(2)], v[lane(3)]];
-        let (u0, w0) = (
-            [0, 1, 2, 3].map(|l| start[lane(l)][0]),
-            [0, 1, 2, 3].map(|l| start[lane(l)][1]),
-        );
-        let (u, w, ok) = if AVX {
+        let four =
+            |v: &[f64], g: usize| -> [f64; 4] { std::array::from_fn(|l| v[lane(4 * g + l)]) };
+        let start4 =
+            |c: usize, g: usize| -> [f64; 4] { std::array::from_fn(|l| start[lane(4 * g + l)][c]) };
+        let (mut u, mut w, mut ok) = ([0.0; 8], [0.0; 8], [false; 8]);
+        let mut put = |g: usize, (ug, wg, og): ([f64; 4], [f64; 4], [bool; 4])| {
+            u[4 * g..4 * g + 4].copy_from_slice(&ug);
+            w[4 * g..4 * g + 4].copy_from_slice(&wg);
+            ok[4 * g..4 * g + 4].copy_from_slice(&og);
+        };
+        if AVX {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: AVX = true only in the copy of the evaluation compiled with AVX, which
             // runs after the run-time check (see `crate::cpu`).
             unsafe {
-                self.newton4_avx(gather(delta), gather(beta), u0, w0)
+                if idx.len() <= 4 {
+                    let (ug, wg, og) = self.newton_avx::<1>(
+                        [four(delta, 0)],
+                        [four(beta, 0)],
+                        [start4(0, 0)],
+                        [start4(1, 0)],
+                    );
+                    put(0, (ug[0], wg[0], og[0]));
+                } else {
+                    let (ug, wg, og) = self.newton_avx::<2>(
+                        [four(delta, 0), four(delta, 1)],
+                        [four(beta, 0), four(beta, 1)],
+                        [start4(0, 0), start4(0, 1)],
+                        [start4(1, 0), start4(1, 1)],
+                    );
+                    for g in 0..2 {
+                        put(g, (ug[g], wg[g], og[g]));
+                    }
+                }
             }
             #[cfg(not(target_arch = "x86_64"))]
             unreachable!("AVX path on a non-x86-64 target")
         } else {
-            self.newton4(gather(delta), gather(beta), u0, w0)
-        };
+            put(
+                0,
+                self.newton4(four(delta, 0), four(beta, 0), start4(0, 0), start4(1, 0)),
+            );
+        }
         for (l, &j) in idx.iter().enumerate() {
             let (d, f) = (delta[j], f_rad[j]);
             let solved = if ok[l] {
@@ -248,21 +284,22 @@ impl RollerContactLaw {
         }
     }
 
-    /// [`RollerContactLaw::loads_warm`] of up to four rollers (`uw.len()` of them) through the
-    /// batched path of the bearing evaluation ([`Self::solve_squeezed`]), into `out`: for the
-    /// bit-identity test.
+    /// [`RollerContactLaw::loads_warm`] of up to eight rollers (`uw.len()` of them) through
+    /// the batched path of the bearing evaluation ([`Self::solve_squeezed`], in batches of
+    /// [`Self::squeezed_batch`] as its pass 2 takes them), into `out`: for the bit-identity
+    /// test.
     #[cfg(test)]
-    fn loads_warm4<const AVX: bool>(
+    fn loads_warm_batched<const AVX: bool>(
         &self,
-        delta: &[f64; 4],
-        f_rad: &[f64; 4],
+        delta: &[f64; 8],
+        f_rad: &[f64; 8],
         uw: &mut [[f64; 2]],
         out: &mut [RollerLoad],
     ) {
         let n = uw.len();
-        let mut beta = [0.0; 4];
-        let mut start = [[0.0; 2]; 4];
-        let mut warm_used = [false; 4];
+        let mut beta = [0.0; 8];
+        let mut start = [[0.0; 2]; 8];
+        let mut warm_used = [false; 8];
         let mut idx = Vec::new();
         for l in 0..n {
             if delta[l] <= 0.0 {
@@ -274,8 +311,8 @@ impl RollerContactLaw {
             (start[l], warm_used[l]) = self.newton_start(delta[l], &mut uw[l]);
             idx.push(l);
         }
-        if !idx.is_empty() {
-            self.solve_squeezed::<AVX>(&idx, delta, f_rad, &beta, &start, &warm_used, out, uw);
+        for batch in idx.chunks(Self::squeezed_batch::<AVX>()) {
+            self.solve_squeezed::<AVX>(batch, delta, f_rad, &beta, &start, &warm_used, out, uw);
         }
     }
 
@@ -337,31 +374,36 @@ impl RollerContactLaw {
         )
     }
 
-    /// [`Self::newton4`] on one AVX register per quantity (`wide`'s four-lane type is two SSE2
-    /// registers in a baseline build, whatever the caller's target features): the same IEEE
-    /// operations lane by lane in the same order, so the same bits (tested).
+    /// [`Self::newton4`] on G groups of four rollers, one AVX register per quantity and group
+    /// (`wide`'s four-lane type is two SSE2 registers in a baseline build, whatever the
+    /// caller's target features): the same IEEE operations lane by lane in the same order, so
+    /// the same bits (tested). The groups run side by side because an iteration is one chain
+    /// of dependent multiplies and a division: one group leaves the core idle most of the
+    /// time.
     ///
     /// # Safety
     /// The CPU must have AVX.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     #[inline]
-    unsafe fn newton4_avx(
+    unsafe fn newton_avx<const G: usize>(
         &self,
-        delta: [f64; 4],
-        beta: [f64; 4],
-        u0: [f64; 4],
-        w0: [f64; 4],
-    ) -> ([f64; 4], [f64; 4], [bool; 4]) {
+        delta: [[f64; 4]; G],
+        beta: [[f64; 4]; G],
+        u0: [[f64; 4]; G],
+        w0: [[f64; 4]; G],
+    ) -> ([[f64; 4]; G], [[f64; 4]; G], [[bool; 4]; G]) {
         use std::arch::x86_64::*;
         // SAFETY: AVX is enabled for this function; the loads and stores are of [f64; 4].
         unsafe {
             let load = |v: &[f64; 4]| _mm256_loadu_pd(v.as_ptr());
-            let (delta, beta) = (load(&delta), load(&beta));
-            let (mut u, mut w) = (load(&u0), load(&w0));
+            let delta = delta.each_ref().map(load);
+            let beta = beta.each_ref().map(load);
+            let mut u = u0.each_ref().map(load);
+            let mut w = w0.each_ref().map(load);
             let all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-            let mut run = all;
-            let mut failed = _mm256_setzero_pd();
+            let mut run = [all; G];
+            let mut failed = [_mm256_setzero_pd(); G];
             let a = _mm256_set1_pd(self.a);
             let zero = _mm256_setzero_pd();
             let one = _mm256_set1_pd(1.0);
@@ -370,62 +412,85 @@ impl RollerContactLaw {
             let ninety = _mm256_set1_pd(90.0);
             let ten_a = _mm256_set1_pd(10.0 * self.a);
             let tol = _mm256_set1_pd(1e-9);
-            // |x|: clear the sign bit.
+            // |x|: clear the sign bit; −x: flip it.
             let abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
+            let sign = _mm256_set1_pd(-0.0);
             for _ in 0..30 {
-                if _mm256_movemask_pd(run) == 0 {
+                if run.iter().all(|&r| _mm256_movemask_pd(r) == 0) {
                     break;
                 }
-                let (u2, w2) = (_mm256_mul_pd(u, u), _mm256_mul_pd(w, w));
-                let (u4, w4) = (_mm256_mul_pd(u2, u2), _mm256_mul_pd(w2, w2));
-                let (u8, w8) = (_mm256_mul_pd(u4, u4), _mm256_mul_pd(w4, w4));
-                let (u9, w9) = (_mm256_mul_pd(u8, u), _mm256_mul_pd(w8, w));
-                let (u10, w10) = (_mm256_mul_pd(u9, u), _mm256_mul_pd(w9, w));
-                // g1 = u9 + w9 − δ; g2 = w10 − a u10 + β.
-                let g1 = _mm256_sub_pd(_mm256_add_pd(u9, w9), delta);
-                let g2 = _mm256_add_pd(_mm256_sub_pd(w10, _mm256_mul_pd(a, u10)), beta);
-                // 1 / (90 u8 w8 (w + a u)), multiplied left to right as in `newton4`.
-                let det = _mm256_mul_pd(
-                    _mm256_mul_pd(_mm256_mul_pd(ninety, u8), w8),
-                    _mm256_add_pd(w, _mm256_mul_pd(a, u)),
-                );
-                let inv_det = _mm256_div_pd(one, det);
-                // du = −(10 w9 g1 − 9 w8 g2) inv_det; dw = −(9 u8 g2 + 10a u9 g1) inv_det.
-                let neg = |x: __m256d| _mm256_xor_pd(x, _mm256_set1_pd(-0.0));
-                let du = _mm256_mul_pd(
-                    neg(_mm256_sub_pd(
-                        _mm256_mul_pd(_mm256_mul_pd(ten, w9), g1),
-                        _mm256_mul_pd(_mm256_mul_pd(nine, w8), g2),
-                    )),
-                    inv_det,
-                );
-                let dw = _mm256_mul_pd(
-                    neg(_mm256_add_pd(
-                        _mm256_mul_pd(_mm256_mul_pd(nine, u8), g2),
-                        _mm256_mul_pd(_mm256_mul_pd(ten_a, u9), g1),
-                    )),
-                    inv_det,
-                );
-                let (un, wn) = (_mm256_add_pd(u, du), _mm256_add_pd(w, dw));
-                let inside = _mm256_and_pd(
-                    _mm256_cmp_pd::<_CMP_GT_OQ>(un, zero),
-                    _mm256_cmp_pd::<_CMP_GT_OQ>(wn, zero),
-                );
-                failed = _mm256_or_pd(failed, _mm256_andnot_pd(inside, run));
-                run = _mm256_and_pd(run, inside);
-                u = _mm256_blendv_pd(u, un, run);
-                w = _mm256_blendv_pd(w, wn, run);
-                let done = _mm256_and_pd(
-                    _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_and_pd(du, abs_mask), _mm256_mul_pd(tol, u)),
-                    _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_and_pd(dw, abs_mask), _mm256_mul_pd(tol, w)),
-                );
-                run = _mm256_andnot_pd(done, run);
+                for g in 0..G {
+                    let (u, w, run, failed) = (&mut u[g], &mut w[g], &mut run[g], &mut failed[g]);
+                    let (u2, w2) = (_mm256_mul_pd(*u, *u), _mm256_mul_pd(*w, *w));
+                    let (u4, w4) = (_mm256_mul_pd(u2, u2), _mm256_mul_pd(w2, w2));
+                    let (u8, w8) = (_mm256_mul_pd(u4, u4), _mm256_mul_pd(w4, w4));
+                    let (u9, w9) = (_mm256_mul_pd(u8, *u), _mm256_mul_pd(w8, *w));
+                    let (u10, w10) = (_mm256_mul_pd(u9, *u), _mm256_mul_pd(w9, *w));
+                    // g1 = u9 + w9 − δ; g2 = w10 − a u10 + β.
+                    let g1 = _mm256_sub_pd(_mm256_add_pd(u9, w9), delta[g]);
+                    let g2 = _mm256_add_pd(_mm256_sub_pd(w10, _mm256_mul_pd(a, u10)), beta[g]);
+                    // 1 / (90 u8 w8 (w + a u)), multiplied left to right as in `newton4`.
+                    let det = _mm256_mul_pd(
+                        _mm256_mul_pd(_mm256_mul_pd(ninety, u8), w8),
+                        _mm256_add_pd(*w, _mm256_mul_pd(a, *u)),
+                    );
+                    let inv_det = _mm256_div_pd(one, det);
+                    // du = −(10 w9 g1 − 9 w8 g2) inv_det; dw = −(9 u8 g2 + 10a u9 g1) inv_det.
+                    let du = _mm256_mul_pd(
+                        _mm256_xor_pd(
+                            _mm256_sub_pd(
+                                _mm256_mul_pd(_mm256_mul_pd(ten, w9), g1),
+                                _mm256_mul_pd(_mm256_mul_pd(nine, w8), g2),
+                            ),
+                            sign,
+                        ),
+                        inv_det,
+                    );
+                    let dw = _mm256_mul_pd(
+                        _mm256_xor_pd(
+                            _mm256_add_pd(
+                                _mm256_mul_pd(_mm256_mul_pd(nine, u8), g2),
+                                _mm256_mul_pd(_mm256_mul_pd(ten_a, u9), g1),
+                            ),
+                            sign,
+                        ),
+                        inv_det,
+                    );
+                    let (un, wn) = (_mm256_add_pd(*u, du), _mm256_add_pd(*w, dw));
+                    let inside = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_GT_OQ>(un, zero),
+                        _mm256_cmp_pd::<_CMP_GT_OQ>(wn, zero),
+                    );
+                    *failed = _mm256_or_pd(*failed, _mm256_andnot_pd(inside, *run));
+                    *run = _mm256_and_pd(*run, inside);
+                    *u = _mm256_blendv_pd(*u, un, *run);
+                    *w = _mm256_blendv_pd(*w, wn, *run);
+                    let done = _mm256_and_pd(
+                        _mm256_cmp_pd::<_CMP_LE_OQ>(
+                            _mm256_and_pd(du, abs_mask),
+                            _mm256_mul_pd(tol, *u),
+                        ),
+                        _mm256_cmp_pd::<_CMP_LE_OQ>(
+                            _mm256_and_pd(dw, abs_mask),
+                            _mm256_mul_pd(tol, *w),
+                        ),
+                    );
+                    *run = _mm256_andnot_pd(done, *run);
+                }
             }
-            let failed = _mm256_movemask_pd(failed);
-            let (mut uo, mut wo) = ([0.0; 4], [0.0; 4]);
-            _mm256_storeu_pd(uo.as_mut_ptr(), u);
-            _mm256_storeu_pd(wo.as_mut_ptr(), w);
-            (uo, wo, std::array::from_fn(|l| failed & (1 << l) == 0))
+            let store = |v: __m256d| {
+                let mut o = [0.0; 4];
+                _mm256_storeu_pd(o.as_mut_ptr(), v);
+                o
+            };
+            (
+                u.map(store),
+                w.map(store),
+                failed.map(|f| {
+                    let f = _mm256_movemask_pd(f);
+                    std::array::from_fn(|l| f & (1 << l) == 0)
+                }),
+            )
         }
     }
 
@@ -894,8 +959,8 @@ impl BearingModel {
                     n_squeezed += 1;
                 }
             }
-            // Pass 2: the squeezed rollers' contact laws, four at a time.
-            for idx in squeezed[..n_squeezed].chunks(4) {
+            // Pass 2: the squeezed rollers' contact laws, four (eight with AVX) at a time.
+            for idx in squeezed[..n_squeezed].chunks(RollerContactLaw::squeezed_batch::<AVX>()) {
                 law.solve_squeezed::<AVX>(
                     idx,
                     delta_s,
@@ -966,7 +1031,8 @@ mod tests {
         RollerContactLaw::new(&BearingGeometry::from_spec(&spec))
     }
 
-    /// The four-lane contact law against the scalar one, to the bit, over approaches from
+    /// The batched contact law (four portable lanes; one or two groups of four AVX lanes, 1 to
+    /// 8 rollers per batch) against the scalar one, to the bit, over approaches from
     /// unloaded through the one-ring threshold to heavy load, body forces of both signs, warm
     /// starts near, far and absent, and a non-finite approach: every field of every load and
     /// every written-back warm start identical (the coupled model's results depend on it).
@@ -988,9 +1054,9 @@ mod tests {
         }
         let mut checked = 0;
         for case in 0..4000 {
-            let n = 1 + case % 4;
-            let mut delta = [0.0; 4];
-            let mut f_rad = [0.0; 4];
+            let n = 1 + case % 8;
+            let mut delta = [0.0; 8];
+            let mut f_rad = [0.0; 8];
             let mut uw = vec![[0.0; 2]; n];
             for l in 0..n {
                 delta[l] = match case % 7 {
@@ -1021,11 +1087,11 @@ mod tests {
                 .collect();
             for &avx in &paths {
                 let mut uw = uw.clone();
-                let mut out = [RollerLoad::default(); 4];
+                let mut out = [RollerLoad::default(); 8];
                 if avx {
-                    law.loads_warm4::<true>(&delta, &f_rad, &mut uw, &mut out[..n]);
+                    law.loads_warm_batched::<true>(&delta, &f_rad, &mut uw, &mut out[..n]);
                 } else {
-                    law.loads_warm4::<false>(&delta, &f_rad, &mut uw, &mut out[..n]);
+                    law.loads_warm_batched::<false>(&delta, &f_rad, &mut uw, &mut out[..n]);
                 }
                 for l in 0..n {
                     let (a, b) = (scalar[l], out[l]);
@@ -1044,6 +1110,6 @@ mod tests {
                 }
             }
         }
-        assert_eq!(checked, 10000 * paths.len());
+        assert_eq!(checked, 18000 * paths.len());
     }
 }
