@@ -46,6 +46,10 @@ pub struct RollerLoad {
     pub stiffness: f64,
 }
 
+/// (u, w, did not leave the domain) of G groups of four rollers (`newton_avx`).
+#[cfg(target_arch = "x86_64")]
+type NewtonGroups<const G: usize> = ([[f64; 4]; G], [[f64; 4]; G], [[bool; 4]; G]);
+
 /// Per-roller contact law with the constants precomputed (no allocation, no trigonometry per call).
 #[derive(Debug, Clone, Copy)]
 pub struct RollerContactLaw {
@@ -392,7 +396,7 @@ impl RollerContactLaw {
         beta: [[f64; 4]; G],
         u0: [[f64; 4]; G],
         w0: [[f64; 4]; G],
-    ) -> ([[f64; 4]; G], [[f64; 4]; G], [[bool; 4]; G]) {
+    ) -> NewtonGroups<G> {
         use std::arch::x86_64::*;
         // SAFETY: AVX is enabled for this function; the loads and stores are of [f64; 4].
         unsafe {
