@@ -46,15 +46,33 @@ pub trait TangentialContact: Send + Sync {
     /// velocity step of 1e-7 V (a creepage step of 1e-7: inside the linear range of every
     /// saturation law, ~0.7 N of force against rounding of ~1e-11 N).
     fn lateral_damping(&self, w: &WheelContactState, f: [f64; 2]) -> f64 {
-        let du = 1e-7 * w.speed.max(1.0);
-        let mut w2 = *w;
-        w2.lateral_velocity += du;
-        let c = -(self.forces(&w2)[1] - f[1]) / du;
-        if c.is_finite() {
-            c.max(0.0)
-        } else {
-            0.0
-        }
+        let (du, w2) = lateral_damping_probe(w);
+        lateral_damping_of(du, f, self.forces(&w2))
+    }
+    /// [`Self::forces`] and [`Self::lateral_damping`] at `w` together (a model may share the
+    /// work of the two evaluations; the numbers must be those of the two calls).
+    fn forces_and_lateral_damping(&self, w: &WheelContactState) -> ([f64; 2], f64) {
+        let f = self.forces(w);
+        (f, self.lateral_damping(w, f))
+    }
+}
+
+/// The velocity step and the probed state of the default [`TangentialContact::lateral_damping`].
+fn lateral_damping_probe(w: &WheelContactState) -> (f64, WheelContactState) {
+    let du = 1e-7 * w.speed.max(1.0);
+    let mut w2 = *w;
+    w2.lateral_velocity += du;
+    (du, w2)
+}
+
+/// The default [`TangentialContact::lateral_damping`] from the forces at the state (`f`) and
+/// at the probe (`f2`).
+fn lateral_damping_of(du: f64, f: [f64; 2], f2: [f64; 2]) -> f64 {
+    let c = -(f2[1] - f[1]) / du;
+    if c.is_finite() {
+        c.max(0.0)
+    } else {
+        0.0
     }
 }
 
@@ -651,16 +669,16 @@ impl CoupledModel {
                         speed: self.p.speed,
                         normal_force: n,
                     };
-                    let [fx, fy] = self.tangential.forces(&state);
+                    let ([fx, fy], c) = if self.implicit_creep {
+                        self.tangential.forces_and_lateral_damping(&state)
+                    } else {
+                        (self.tangential.forces(&state), 0.0)
+                    };
                     // The creep damper between wheelset and rail head, g = ∂u/∂v for the
                     // relative lateral velocity u used above: +1 on the wheelset's lateral DOF,
                     // −φ_y on the rail's bending modes, +h φ_t on its torsion modes.
                     let d = &mut self.dampers[Self::bearing_index(i, j, s)];
-                    d.c = if self.implicit_creep {
-                        self.tangential.lateral_damping(&state, [fx, fy])
-                    } else {
-                        0.0
-                    };
+                    d.c = c;
                     let (gy, gt) = d.block.split_at_mut(ny);
                     for (g, p) in gy.iter_mut().zip(phi_y) {
                         *g = -p;
@@ -1254,6 +1272,30 @@ impl CoupledModel {
 /// undefined and the creep forces are zero (statics of a vehicle at rest).
 impl TangentialContact for super::creep::WheelRailContactModel {
     fn forces(&self, w: &WheelContactState) -> [f64; 2] {
+        self.contact_forces(w, None)
+    }
+
+    /// The two evaluations of the default share the load's contact ellipse and Kalker
+    /// coefficients (the probe changes only the lateral velocity): the same numbers as
+    /// `forces` then `lateral_damping`.
+    fn forces_and_lateral_damping(&self, w: &WheelContactState) -> ([f64; 2], f64) {
+        let load = w.normal_force;
+        let coefficients = (load.is_finite() && load >= 0.0).then(|| self.coefficients(load));
+        let f = self.contact_forces(w, coefficients.as_ref());
+        let (du, w2) = lateral_damping_probe(w);
+        let f2 = self.contact_forces(&w2, coefficients.as_ref());
+        (f, lateral_damping_of(du, f, f2))
+    }
+}
+
+impl super::creep::WheelRailContactModel {
+    /// [`TangentialContact::forces`], with the Kalker coefficients of the state's normal load
+    /// when the caller has them.
+    fn contact_forces(
+        &self,
+        w: &WheelContactState,
+        coefficients: Option<&super::creep::CreepCoefficients>,
+    ) -> [f64; 2] {
         use super::creep::{Side, WheelsetKinematics};
         let side = if w.side == 0 { Side::Left } else { Side::Right };
         let y = w.lateral_shift;
@@ -1273,9 +1315,12 @@ impl TangentialContact for super::creep::WheelRailContactModel {
         };
         // Inputs are finite here (the integrator stops on non-finite states), so the creep
         // routines' error branches cannot trigger; keep the normal-force part if they did.
-        match super::creep::wheelset_creepages(&self.geometry, &k)
-            .and_then(|c| self.wheel_forces(side, w.normal_force, &c[w.side], y))
-        {
+        match super::creep::wheelset_creepages(&self.geometry, &k).and_then(
+            |c| match coefficients {
+                Some(k) => self.wheel_forces_with(side, w.normal_force, &c[w.side], y, k),
+                None => self.wheel_forces(side, w.normal_force, &c[w.side], y),
+            },
+        ) {
             Ok(f) => [f.creep.fx, f.lateral() + normal_lateral],
             Err(_) => [0.0, normal_lateral + flange],
         }

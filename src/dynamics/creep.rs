@@ -840,6 +840,19 @@ impl WheelRailContactModel {
         creep: &Creepages,
         lateral_shift: f64,
     ) -> Result<WheelForces> {
+        self.wheel_forces_with(side, load, creep, lateral_shift, &self.coefficients(load))
+    }
+
+    /// [`Self::wheel_forces`] with the Kalker coefficients of `load` given (computed once for
+    /// several creepages at one load).
+    pub fn wheel_forces_with(
+        &self,
+        side: Side,
+        load: f64,
+        creep: &Creepages,
+        lateral_shift: f64,
+        coefficients: &CreepCoefficients,
+    ) -> Result<WheelForces> {
         if !load.is_finite() || load < 0.0 {
             return Err(InputError::new("normal load must be finite and ≥ 0 N")
                 .value(load)
@@ -855,7 +868,7 @@ impl WheelRailContactModel {
                 format!("non-finite creepage {creep:?} or lateral shift {lateral_shift}"),
             ));
         }
-        let coefficients = self.coefficients(load);
+        let coefficients = *coefficients;
         let linear = linear_creep_forces(&coefficients, creep);
         let creep_forces = she_saturate(&linear, self.friction, load)?;
         Ok(WheelForces {
