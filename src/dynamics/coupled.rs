@@ -501,7 +501,14 @@ impl CoupledModel {
     /// The force evaluation of [`Dynamics::forces`] (inlined into each CPU path).
     #[inline(always)]
     fn forces_impl(&mut self, t: f64, x: &[f64], v: &[f64], f: &mut [f64]) {
-        f.fill(0.0);
+        // The track windows (the state's tail) overwrite their slices below before anything
+        // adds to them: only the vehicle's part needs zeros. Builds with debug assertions fill
+        // the tail with NaN so that a slice left unwritten would show.
+        let track = self.v_off[0][0];
+        f[..track].fill(0.0);
+        if cfg!(debug_assertions) {
+            f[track..].fill(f64::NAN);
+        }
 
         self.bearing_fault = None;
         // Vehicle suspensions, the wheelsets' bending modes, and gravity.
