@@ -16,7 +16,7 @@ use super::contact::hertz_force;
 use super::excitation_input::{RailProfile, WheelProfile};
 use super::integrator::{Dynamics, ImplicitDamper, LinearPart};
 use super::modal_beam::{dot1, dot2};
-use super::track::VerticalTrack;
+use super::track::{RailForces, VerticalTrack};
 use super::track_lateral::LateralTrack;
 use super::vehicle::{VehicleLayout, SIDE_SIGN};
 use super::window::{LateralShift, WindowPolicy, WindowShift};

@@ -52,7 +52,9 @@ pub struct ImplicitDamper {
     /// Σ over the block of g² / m, when the system computes it as it fills the block (the
     /// coupled model: its blocks are mode shapes on modes of one modal mass, so two dot
     /// products it has at hand); `None`: the integrator sums it every step. Checked against
-    /// the sum to 1e-12 in builds with debug assertions.
+    /// the sum to 1e-12 in builds with debug assertions (two sums of a few hundred positive
+    /// terms in different orders agree to ~1e-13; the mode shapes are recomputed per step, so
+    /// a stale or wrong declaration differs at order one).
     pub block_inverse_mass: Option<f64>,
 }
 
@@ -1089,14 +1091,19 @@ mod tests {
             let a0: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
             let b0: Vec<f64> = (0..n).map(|i| (i as f64 * 1.1).cos()).collect();
             let gmg = d.inverse_mass(&inv_m);
-            // The four-accumulator sum against a plain one: to rounding.
+            // The four-accumulator sum against a plain one. Both sum n positive terms (each
+            // product two roundings of ε/2), so each is within (n + 1)ε/2 of the exact sum in
+            // any order (Higham, Accuracy and Stability of Numerical Algorithms, §4.2): they
+            // agree to (n + 1)ε; the bound allows twice that.
             let plain: f64 = d.head.iter().map(|&(i, g)| g * g * inv_m[i]).sum::<f64>()
                 + d.block
                     .iter()
                     .enumerate()
                     .map(|(k, g)| g * g * inv_m[4 + k])
                     .sum::<f64>();
-            assert!((gmg - plain).abs() <= 1e-14 * plain, "{gmg} vs {plain}");
+            let terms = (d.head.len() + d.block.len()) as f64;
+            let bound = 2.0 * (terms + 1.0) * f64::EPSILON;
+            assert!((gmg - plain).abs() <= bound * plain, "{gmg} vs {plain}");
             // A declared block inverse mass replaces the block's sum.
             let declared = ImplicitDamper {
                 block_inverse_mass: Some(d.block_sum(&inv_m)),

@@ -76,6 +76,42 @@ impl TrackOptions {
     }
 }
 
+/// A rail's time-stepper force routine on caller scratch ([`VerticalTrack`],
+/// [`LateralTrack`](super::track_lateral::LateralTrack)): the coupled model calls
+/// [`RailForces::forces_with`] with its own scratch, inlined into its CPU path; everyone else
+/// goes through [`rail_forces`].
+pub trait RailForces {
+    /// Scratch values [`RailForces::forces_with`] needs.
+    fn scratch_len(&self) -> usize;
+    /// The rail's own and support forces for its slice of the state (`f` overwritten), with
+    /// at least [`RailForces::scratch_len`] values of scratch.
+    fn forces_with(&self, x: &[f64], v: &[f64], f: &mut [f64], buf: &mut [f64]);
+}
+
+/// [`RailForces::forces_with`] on a per-thread scratch, through the AVX copy when the CPU has
+/// AVX (see [`crate::cpu`]: the same bits). The dispatch is inside the scratch closure, so the
+/// whole routine runs in the AVX copy.
+pub fn rail_forces<T: RailForces>(rail: &T, x: &[f64], v: &[f64], f: &mut [f64]) {
+    with_scratch(rail.scratch_len(), |buf| {
+        crate::cpu::avx_dispatch!(
+            rail_forces_avx(rail, x, v, f, buf),
+            rail.forces_with(x, v, f, buf)
+        )
+    })
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn rail_forces_avx<T: RailForces>(
+    rail: &T,
+    x: &[f64],
+    v: &[f64],
+    f: &mut [f64],
+    buf: &mut [f64],
+) {
+    rail.forces_with(x, v, f, buf)
+}
+
 /// The vertical track model of one rail (both rails use the same model with their own states).
 #[derive(Debug, Clone)]
 pub struct VerticalTrack {
@@ -263,30 +299,17 @@ impl VerticalTrack {
     /// The rail's displacement at the supports and the modal forces of the pad forces go through
     /// the folded transforms of [`SupportGrid`] (O(supports² + modes)); no allocation.
     pub fn forces(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
-        crate::cpu::avx_dispatch!(self.forces_avx(x, v, f), self.forces_impl(x, v, f))
+        rail_forces(self, x, v, f)
     }
+}
 
-    /// Compiled with AVX enabled (see [`crate::cpu`]: the same bits).
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    unsafe fn forces_avx(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
-        self.forces_impl(x, v, f)
-    }
-
-    #[inline(always)]
-    fn forces_impl(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
-        with_scratch(self.scratch_len(), |buf| self.forces_with(x, v, f, buf))
-    }
-
-    /// Scratch values [`VerticalTrack::forces_with`] needs.
-    pub fn scratch_len(&self) -> usize {
+impl RailForces for VerticalTrack {
+    fn scratch_len(&self) -> usize {
         7 * self.grid.supports()
     }
 
-    /// [`VerticalTrack::forces`] with the caller's scratch (at least
-    /// [`VerticalTrack::scratch_len`] values), inlined into the caller's CPU path.
     #[inline(always)]
-    pub fn forces_with(&self, x: &[f64], v: &[f64], f: &mut [f64], buf: &mut [f64]) {
+    fn forces_with(&self, x: &[f64], v: &[f64], f: &mut [f64], buf: &mut [f64]) {
         let n = self.modes();
         for ((f, k), x) in f[..n].iter_mut().zip(&self.beam.modal_stiffness).zip(x) {
             *f = -k * x;
@@ -337,7 +360,9 @@ impl VerticalTrack {
         g.unpermute(ft, nat);
         g.unfold_natural_sub(nat, &mut f[..n]);
     }
+}
 
+impl VerticalTrack {
     /// Forces of support `s`'s chain for rail displacement `w` and velocity `wd` there: writes
     /// the chain masses' forces into `f` and returns the pad force (on the rail: −pad).
     #[inline]

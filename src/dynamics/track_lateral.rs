@@ -12,8 +12,8 @@
 //! on rigid ground); no coupling of lateral bending and torsion inside the beam other than through
 //! the forces' lever arms; no warping torsion (its stiffness matters above ~2 kHz for this rail).
 
-use super::modal_beam::{dot2, with_scratch, BeamKind, ModalBeam, SupportGrid};
-use super::track::{Kelvin, TrackOptions};
+use super::modal_beam::{dot2, BeamKind, ModalBeam, SupportGrid};
+use super::track::{rail_forces, Kelvin, RailForces, TrackOptions};
 use crate::config::track::TrackSpec;
 
 #[derive(Debug, Clone)]
@@ -95,30 +95,17 @@ impl LateralTrack {
     /// [`SupportGrid`], where the support laws are diagonal: O(supports + modes) instead of
     /// O(supports × modes), no allocation.
     pub fn forces(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
-        crate::cpu::avx_dispatch!(self.forces_avx(x, v, f), self.forces_impl(x, v, f))
+        rail_forces(self, x, v, f)
     }
+}
 
-    /// Compiled with AVX enabled (see [`crate::cpu`]: the same bits).
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    unsafe fn forces_avx(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
-        self.forces_impl(x, v, f)
-    }
-
-    #[inline(always)]
-    fn forces_impl(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
-        with_scratch(self.scratch_len(), |buf| self.forces_with(x, v, f, buf))
-    }
-
-    /// Scratch values [`LateralTrack::forces_with`] needs.
-    pub fn scratch_len(&self) -> usize {
+impl RailForces for LateralTrack {
+    fn scratch_len(&self) -> usize {
         6 * self.grid.supports()
     }
 
-    /// [`LateralTrack::forces`] with the caller's scratch (at least
-    /// [`LateralTrack::scratch_len`] values), inlined into the caller's CPU path.
     #[inline(always)]
-    pub fn forces_with(&self, x: &[f64], v: &[f64], f: &mut [f64], buf: &mut [f64]) {
+    fn forces_with(&self, x: &[f64], v: &[f64], f: &mut [f64], buf: &mut [f64]) {
         let (ny, nt) = (self.bending.modes(), self.torsion.modes());
         let (xy, xt) = x[..ny + nt].split_at(ny);
         let (vy, vt) = v[..ny + nt].split_at(ny);
@@ -168,7 +155,9 @@ impl LateralTrack {
         g.unfold_natural_sub(qy, fy);
         g.unfold_natural_sub(qt, ft);
     }
+}
 
+impl LateralTrack {
     /// [`LateralTrack::forces`] the direct way, summing over every support and mode with the
     /// mode shapes at the supports (the reference for the folded transforms).
     pub fn forces_direct(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
