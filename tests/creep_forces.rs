@@ -693,3 +693,119 @@ fn creepages_follow_the_kinematics() {
     assert_eq!((c0[0].longitudinal, c0[0].lateral), (0.0, 0.0));
     assert!(c0[0].spin < 0.0 && c0[1].spin > 0.0 && (c0[0].spin + c0[1].spin).abs() < 1e-15);
 }
+
+// ------------------------------------------------------------------ tangent of the saturation
+
+/// The analytic tangent of the Shen–Hedrick–Elkins law against central differences, from the
+/// linear range (β = 0.02) through the cubic (β = 1.4, 2.9) into full slip (β = 3.2, 12), along
+/// a lateral and an oblique change of the linear forces. Central differences with a step of
+/// 1e-5 of the force have truncation error ~(1e-5)² and rounding ~1e-16/1e-5 of the scale:
+/// 1e-8 of the scale (|dF_lin|) covers both with a margin of 100.
+#[test]
+fn she_tangent_matches_central_differences() {
+    use axlelife::dynamics::creep::she_saturate_tangent;
+    let (mu, load) = (0.3, 70e3);
+    let cap = mu * load;
+    for beta in [0.02, 1.4, 2.9, 3.2, 12.0] {
+        for (ax, ay) in [(0.6, 0.8), (-0.28, 0.96), (0.0, -1.0)] {
+            let linear = CreepForces {
+                fx: beta * cap * ax,
+                fy: beta * cap * ay,
+                mz: 40.0 * beta,
+            };
+            for d in [
+                CreepForces {
+                    fx: 0.0,
+                    fy: -cap,
+                    mz: 3.0,
+                },
+                CreepForces {
+                    fx: 0.3 * cap,
+                    fy: 0.7 * cap,
+                    mz: -1.0,
+                },
+            ] {
+                let (f0, df) = she_saturate_tangent(&linear, mu, load, &d).unwrap();
+                assert_eq!(f0, she_saturate(&linear, mu, load).unwrap());
+                let h = 1e-5;
+                let at = |s: f64| {
+                    let l = CreepForces {
+                        fx: linear.fx + s * d.fx,
+                        fy: linear.fy + s * d.fy,
+                        mz: linear.mz + s * d.mz,
+                    };
+                    she_saturate(&l, mu, load).unwrap()
+                };
+                let (p, m) = (at(h), at(-h));
+                let fd = [
+                    (p.fx - m.fx) / (2.0 * h),
+                    (p.fy - m.fy) / (2.0 * h),
+                    (p.mz - m.mz) / (2.0 * h),
+                ];
+                let scale = d.fx.abs().max(d.fy.abs()).max(d.mz.abs() * 100.0);
+                for (a, b) in [df.fx, df.fy, df.mz].into_iter().zip(fd) {
+                    assert!(
+                        (a - b).abs() <= 1e-8 * scale,
+                        "beta {beta}, dir ({ax}, {ay}), d {d:?}: analytic {a}, central {b}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The coupled model's creep damper −∂F_y/∂ẏ is the analytic tangent: it matches central
+/// differences of the wheel's lateral force in the lateral velocity (at creepages from the
+/// linear range to saturation, with the flange in contact and not), and a lost contact gives 0.
+/// Step 1e-6 V in ẏ (creepage step 1e-6); 1e-6 of f22/V covers truncation and rounding.
+#[test]
+fn creep_damper_is_the_tangent_of_the_lateral_force() {
+    use axlelife::dynamics::coupled::{TangentialContact, WheelContactState};
+    let m = model();
+    let speed = 97.2;
+    let f22 = m.coefficients(70e3).f22;
+    for (side, y, lateral_velocity, yaw) in [
+        (0usize, 1e-3, 0.0, 1e-5),
+        (1, -2e-3, 0.05, -4e-4),
+        (0, 4e-3, -0.4, 2e-3),
+        (1, -9e-3, 0.8, 1e-2),
+        (0, 9e-3, 0.01, 0.0),
+    ] {
+        let w = WheelContactState {
+            side,
+            lateral_shift: y,
+            lateral_velocity,
+            yaw,
+            yaw_rate: 0.02,
+            speed,
+            normal_force: 70e3,
+            normal_force_cbrt: 70e3f64.cbrt(),
+        };
+        let (f, c) = m.forces_and_lateral_damping(&w);
+        assert_eq!(f, m.forces(&w));
+        assert_eq!(c, m.lateral_damping(&w, f));
+        let du = 1e-6 * speed;
+        let at = |u: f64| {
+            m.forces(&WheelContactState {
+                lateral_velocity: lateral_velocity + u,
+                ..w
+            })[1]
+        };
+        let fd = -(at(du) - at(-du)) / (2.0 * du);
+        assert!(
+            (c - fd.max(0.0)).abs() <= 1e-6 * f22 / speed,
+            "{w:?}: analytic {c}, central {fd}"
+        );
+    }
+    let lost = WheelContactState {
+        side: 0,
+        lateral_shift: 0.0,
+        lateral_velocity: 0.1,
+        yaw: 0.0,
+        yaw_rate: 0.0,
+        speed,
+        normal_force: 0.0,
+        normal_force_cbrt: 0.0,
+    };
+    assert_eq!(m.forces_and_lateral_damping(&lost).1, 0.0);
+}

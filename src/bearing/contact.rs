@@ -162,26 +162,32 @@ impl RollerContactLaw {
     }
 
     /// The Newton start of a roller squeezed between the rings (`delta` > 0, or NaN), as
-    /// [`RollerContactLaw::loads_warm`] picks it: the previous solution in `uw` when its
-    /// approach is within a factor 2 of δ_n, else the body-force-free solution. Clears `uw`
-    /// (the solve writes it back on success); returns the start and whether it was warm.
+    /// [`RollerContactLaw::loads_warm`] picks it: the previous solution in `uw`, scaled to the
+    /// new approach, when its approach s is within a factor 2 of δ_n, else the body-force-free
+    /// solution. Clears `uw` (the solve writes it back on success); returns the start and
+    /// whether it was warm.
+    ///
+    /// The scaling: without body force the solution is (u, w) ∝ δ^(1/9), so the previous
+    /// (u, w) times (δ/s)^(1/9) ≈ 1 + (δ − s)/(9 s) (first order; exact scaling up to the
+    /// change of the body force and O(((δ − s)/s)²)). That removes the first-order part of the
+    /// start's error: for approach changes of 1e-3 to 1e-2 (a step's worth) Newton takes 2.0
+    /// instead of 2.9–3.0 iterations (test `scaled_warm_start_saves_an_iteration`).
     #[inline]
     fn newton_start(&self, delta: f64, uw: &mut [f64; 2]) -> ([f64; 2], bool) {
         let start = *uw;
         *uw = [0.0; 2];
-        let warm = start[0] > 0.0 && start[1] > 0.0 && {
+        if start[0] > 0.0 && start[1] > 0.0 {
             let (u3, w3) = (
                 start[0] * start[0] * start[0],
                 start[1] * start[1] * start[1],
             );
             let s = u3 * u3 * u3 + w3 * w3 * w3;
-            s >= 0.5 * delta && s <= 2.0 * delta
-        };
-        if warm {
-            (start, true)
-        } else {
-            (self.cold_start(delta), false)
+            if s >= 0.5 * delta && s <= 2.0 * delta {
+                let scale = 1.0 + (delta - s) / (9.0 * s);
+                return ([start[0] * scale, start[1] * scale], true);
+            }
         }
+        (self.cold_start(delta), false)
     }
 
     /// Rollers per call of [`Self::solve_squeezed`]: two groups of four on the AVX path.
@@ -504,8 +510,16 @@ impl RollerContactLaw {
     /// iterate.
     #[inline]
     fn newton(&self, delta: f64, beta: f64, start: [f64; 2]) -> Option<[f64; 2]> {
+        self.newton_counted(delta, beta, start).map(|(uw, _)| uw)
+    }
+
+    /// [`Self::newton`] and the number of iterations it took.
+    #[inline]
+    fn newton_counted(&self, delta: f64, beta: f64, start: [f64; 2]) -> Option<([f64; 2], usize)> {
         let [mut u, mut w] = start;
+        let mut iterations = 0;
         for _ in 0..30 {
+            iterations += 1;
             let (u2, w2) = (u * u, w * w);
             let (u4, w4) = (u2 * u2, w2 * w2);
             let (u8, w8) = (u4 * u4, w4 * w4);
@@ -530,7 +544,7 @@ impl RollerContactLaw {
                 break;
             }
         }
-        Some([u, w])
+        Some(([u, w], iterations))
     }
 
     /// The roller touches one ring only and carries no load between the rings.
@@ -940,17 +954,21 @@ impl BearingModel {
             let (base_cos, base_sin) = (&self.base_cos[row][..z], &self.base_sin[row][..z]);
             let squeezed = &mut sr.squeezed[..z];
             let mut n_squeezed = 0;
-            // Pass 1: every roller's approach and body force; the unloaded ones' loads.
+            // Pass 1: every roller's approach and body force (branch-free, so it vectorises).
+            let (dv, dh) = (d.vertical * self.cos_e, d.horizontal * self.cos_e);
+            let (tv, th) = (lever * tilt.vertical, lever * tilt.horizontal);
             for j in 0..z {
                 // φ = cage angle + base angle, by the addition theorem (no trig per roller).
                 let (bc, bs) = (base_cos[j], base_sin[j]);
-                let cphi = cc * bc - sc * bs;
-                let sphi = sc * bc + cc * bs;
-                let delta = (d.vertical * cphi + d.horizontal * sphi) * self.cos_e
-                    + axial_part
-                    + lever * (tilt.vertical * cphi + tilt.horizontal * sphi);
-                let f_rad = fc - weight * cphi;
-                (cphi_s[j], sphi_s[j], delta_s[j], f_rad_s[j]) = (cphi, sphi, delta, f_rad);
+                let (c, s) = (cc * bc - sc * bs, sc * bc + cc * bs);
+                cphi_s[j] = c;
+                sphi_s[j] = s;
+                delta_s[j] = (dv * c + dh * s) + axial_part + (tv * c + th * s);
+                f_rad_s[j] = fc - weight * c;
+            }
+            // The unloaded rollers' loads, and the squeezed ones' Newton starts.
+            for j in 0..z {
+                let (delta, f_rad) = (delta_s[j], f_rad_s[j]);
                 // As in `RollerContactLaw::loads_warm`: approach ≤ 0, the rings do not squeeze
                 // the roller.
                 if delta <= 0.0 {
@@ -976,43 +994,75 @@ impl BearingModel {
                     warm,
                 );
             }
-            // Pass 3: contact damping and the forces on the inner ring, summed in roller order.
-            let base_angle = &self.base_angle[row][..z];
-            for j in 0..z {
-                let (cphi, sphi, f_rad) = (cphi_s[j], sphi_s[j], f_rad_s[j]);
-                let mut r = rollers[j];
-                if let Some(v) = d_dot {
-                    if r.stiffness > 0.0 && beta > 0.0 {
-                        let rate = (v.vertical * cphi + v.horizontal * sphi) * self.cos_e
-                            + axial_rate
-                            + lever * (tilt_rate.vertical * cphi + tilt_rate.horizontal * sphi);
+            // Pass 3: contact damping of the squeezed rollers, their stiffness, and every
+            // roller's outer-raceway load into `qe_s` (reusing the approach's slots).
+            if let Some(v) = d_dot.filter(|_| beta > 0.0) {
+                let (rv, rh) = (v.vertical * self.cos_e, v.horizontal * self.cos_e);
+                let (trv, trh) = (lever * tilt_rate.vertical, lever * tilt_rate.horizontal);
+                for j in 0..z {
+                    let r = &mut rollers[j];
+                    if r.stiffness > 0.0 {
+                        let (c, s) = (cphi_s[j], sphi_s[j]);
+                        let rate = (rv * c + rh * s) + axial_rate + (trv * c + trh * s);
                         let qe = (r.outer + beta * r.stiffness * rate).max(0.0);
-                        let qi = (law.a * qe - law.b * f_rad).max(0.0);
-                        r = RollerLoad {
-                            outer: qe,
-                            inner: qi,
-                            stiffness: r.stiffness,
-                        };
-                        rollers[j] = r;
+                        r.outer = qe;
+                        r.inner = (law.a * qe - law.b * f_rad_s[j]).max(0.0);
                     }
                 }
-                // Force on the inner ring: −Q_e g + F_rad e_r.
-                let g = [sphi * self.cos_e, cphi * self.cos_e, s_ax * self.sin_e];
-                f[0] += -r.outer * g[0] + f_rad * sphi;
-                f[1] += -r.outer * g[1] + f_rad * cphi;
-                f[2] += -r.outer * g[2];
-                // Conjugate to the tilt: −Q_e ∂δ/∂tilt + the body force's moment F_rad a_k e_r.
-                let arm = -r.outer * lever + f_rad * a_k;
-                m[0] += arm * sphi;
-                m[1] += arm * cphi;
-                if with_stiffness && r.stiffness > 0.0 {
-                    for (p, kp) in kmat.iter_mut().enumerate() {
-                        for (q, kpq) in kp.iter_mut().enumerate() {
-                            *kpq += r.stiffness * g[p] * g[q];
+            }
+            let qe_s = delta_s;
+            for (q, r) in qe_s.iter_mut().zip(rollers.iter()) {
+                *q = r.outer;
+            }
+            if with_stiffness {
+                for (j, r) in rollers.iter().enumerate() {
+                    if r.stiffness > 0.0 {
+                        let g = [
+                            sphi_s[j] * self.cos_e,
+                            cphi_s[j] * self.cos_e,
+                            s_ax * self.sin_e,
+                        ];
+                        for (p, kp) in kmat.iter_mut().enumerate() {
+                            for (q, kpq) in kp.iter_mut().enumerate() {
+                                *kpq += r.stiffness * g[p] * g[q];
+                            }
                         }
                     }
                 }
-                angles[j] = cage_angle[row] + base_angle[j];
+            }
+            // Pass 4: the forces on the inner ring, on four lanes (roller j in lane j mod 4,
+            // reduced pairwise: the same bits on every CPU path). Per roller, with
+            // g = (sin φ cos α, cos φ cos α, ±sin α): the force −Q_e g + F_rad e_r and the moment
+            // conjugate to the tilt, (F_rad a_k − Q_e lever) e_r.
+            let mut acc = [[0.0f64; 4]; 5];
+            let mut add = |l: usize, cphi: f64, sphi: f64, f_rad: f64, qe: f64| {
+                let radial = f_rad - qe * self.cos_e;
+                let arm = f_rad * a_k - qe * lever;
+                acc[0][l] += radial * sphi;
+                acc[1][l] += radial * cphi;
+                acc[2][l] += qe;
+                acc[3][l] += arm * sphi;
+                acc[4][l] += arm * cphi;
+            };
+            let chunks = z / 4;
+            for c in 0..chunks {
+                for l in 0..4 {
+                    let j = 4 * c + l;
+                    add(l, cphi_s[j], sphi_s[j], f_rad_s[j], qe_s[j]);
+                }
+            }
+            for j in 4 * chunks..z {
+                add(j - 4 * chunks, cphi_s[j], sphi_s[j], f_rad_s[j], qe_s[j]);
+            }
+            let sum = |a: [f64; 4]| (a[0] + a[1]) + (a[2] + a[3]);
+            f[0] += sum(acc[0]);
+            f[1] += sum(acc[1]);
+            f[2] -= s_ax * self.sin_e * sum(acc[2]);
+            m[0] += sum(acc[3]);
+            m[1] += sum(acc[4]);
+            let base_angle = &self.base_angle[row][..z];
+            for (a, &b) in angles.iter_mut().zip(base_angle) {
+                *a = cage_angle[row] + b;
             }
         }
         out.force_on_inner = f;
@@ -1115,5 +1165,64 @@ mod tests {
             }
         }
         assert_eq!(checked, 18000 * paths.len());
+    }
+
+    /// The warm start scaled to the new approach ([`RollerContactLaw::newton_start`]) against
+    /// the previous solution as it is, for a roller whose approach changes by a step's worth
+    /// (relative 1e-4 to 1e-2; at the automatic step the coupled model's rollers change by
+    /// ~1e-3 per step) and whose body force changes by 1 N: the same solution (to 1e-12 of u
+    /// and w: both stop after a step below 1e-9, leaving ~1e-17), and fewer iterations.
+    #[test]
+    fn scaled_warm_start_saves_an_iteration() {
+        let law = law();
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for rel in [1e-4, 1e-3, 1e-2] {
+            let (mut raw_iterations, mut scaled_iterations, mut cases) = (0, 0, 0);
+            for _ in 0..2000 {
+                let delta0 = 1e-6 * (1.0 + 60.0 * next());
+                let f_rad0 = 400.0 * (next() - 0.3);
+                let mut uw = [0.0; 2];
+                law.loads_warm(delta0, f_rad0, &mut uw);
+                let delta = delta0 * (1.0 + rel * (2.0 * next() - 1.0));
+                let f_rad = f_rad0 + 2.0 * next() - 1.0;
+                let beta = law.b * f_rad / law.k;
+                let Some((raw, n_raw)) = law.newton_counted(delta, beta, uw) else {
+                    continue;
+                };
+                let (start, warm) = law.newton_start(delta, &mut uw);
+                assert!(warm);
+                let (scaled, n_scaled) = law.newton_counted(delta, beta, start).unwrap();
+                for k in 0..2 {
+                    assert!(
+                        (raw[k] - scaled[k]).abs() <= 1e-12 * raw[k],
+                        "{raw:?} {scaled:?}"
+                    );
+                }
+                raw_iterations += n_raw;
+                scaled_iterations += n_scaled;
+                cases += 1;
+            }
+            let (raw, scaled) = (
+                raw_iterations as f64 / cases as f64,
+                scaled_iterations as f64 / cases as f64,
+            );
+            eprintln!(
+                "relative change {rel:e}: {raw:.2} → {scaled:.2} iterations ({cases} rollers)"
+            );
+            assert!(cases > 1900);
+            // Measured: 2.06 → 2.03 (1e-4), 2.88 → 2.03 (1e-3), 2.99 → 2.07 (1e-2): two
+            // iterations is the floor (the first step is never below 1e-9).
+            let saved = if rel >= 1e-3 { 0.7 } else { 0.0 };
+            assert!(
+                scaled <= raw - saved,
+                "relative change {rel:e}: {raw:.2} → {scaled:.2}"
+            );
+        }
     }
 }

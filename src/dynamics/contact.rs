@@ -22,6 +22,19 @@ pub fn hertz_force(delta: f64, g: f64) -> f64 {
     }
 }
 
+/// [`hertz_force`] and its cube root P^(1/3) = √(δ/G) (what the contact ellipse scales with),
+/// without a cube root; (0, 0) when the wheel has lost contact.
+#[inline]
+pub fn hertz_force_and_cube_root(delta: f64, g: f64) -> (f64, f64) {
+    if delta <= 0.0 {
+        (0.0, 0.0)
+    } else {
+        let u = delta / g;
+        let root = u.sqrt();
+        (u * root, root)
+    }
+}
+
 /// Elastic energy ∫P dδ = (2/5) δ^(5/2) / G^(3/2), J.
 pub fn hertz_potential(delta: f64, g: f64) -> f64 {
     if delta <= 0.0 {
@@ -54,5 +67,15 @@ mod tests {
         assert!((k / 1.45e9 - 1.0).abs() < 0.02, "{k}");
         assert!((hertz_force(d, g) - 70e3).abs() < 1e-6);
         assert_eq!(hertz_force(-1e-6, g), 0.0);
+        // The cube root from the same square root: P^(1/3) to rounding (4 ulp: one square
+        // root, one cube root), and P itself to the bit.
+        let (p, root) = hertz_force_and_cube_root(d, g);
+        assert_eq!(p, hertz_force(d, g));
+        assert!(
+            (root - p.cbrt()).abs() <= 4.0 * f64::EPSILON * root,
+            "{root} vs {}",
+            p.cbrt()
+        );
+        assert_eq!(hertz_force_and_cube_root(-1e-6, g), (0.0, 0.0));
     }
 }

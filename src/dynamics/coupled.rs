@@ -12,7 +12,7 @@
 
 use super::axlebox::journal_load;
 use super::bodies::{apply, gather, point_motion};
-use super::contact::hertz_force;
+use super::contact::hertz_force_and_cube_root;
 use super::excitation_input::{RailProfile, WheelProfile};
 use super::integrator::{Dynamics, ImplicitDamper, LinearPart};
 use super::modal_beam::{dot1, dot2};
@@ -34,6 +34,9 @@ pub struct WheelContactState {
     pub yaw_rate: f64,
     pub speed: f64,
     pub normal_force: f64,
+    /// N^(1/3), the scale of the contact ellipse (from the Hertz law as √(δ/G), without a
+    /// cube root: [`super::contact::hertz_force_and_cube_root`]); 0 when N = 0.
+    pub normal_force_cbrt: f64,
 }
 
 /// Tangential wheel–rail forces.
@@ -636,6 +639,13 @@ impl CoupledModel {
                     &self.phi_all[..ny],
                     &self.phi_all[..nt],
                 );
+                // The creep dampers' gᵀM⁻¹g over their block (the same for both wheels): the
+                // modes of each beam share one modal mass.
+                let block_inverse_mass = {
+                    let h = self.track_l.h_head;
+                    dot1(phi_y, phi_y) / self.track_l.bending.modal_mass
+                        + h * h * dot1(phi_t, phi_t) / self.track_l.torsion.modal_mass
+                };
                 for (s, &side) in SIDE_SIGN.iter().enumerate() {
                     let ov = self.v_off[i][s];
                     let ol = self.l_off[i][s];
@@ -663,7 +673,7 @@ impl CoupledModel {
                         - uc[2]
                         - ez
                         - self.wheels[wheel_index].radius_deviation(s, beta);
-                    let n = hertz_force(delta, self.p.hertz_g);
+                    let (n, n_cbrt) = hertz_force_and_cube_root(delta, self.p.hertz_g);
                     let state = WheelContactState {
                         side: s,
                         lateral_shift: qw[1] + r_w * ey
@@ -675,6 +685,7 @@ impl CoupledModel {
                         yaw_rate: vw[5] + self.p.speed * kappa,
                         speed: self.p.speed,
                         normal_force: n,
+                        normal_force_cbrt: n_cbrt,
                     };
                     let ([fx, fy], c) = if self.implicit_creep {
                         self.tangential.forces_and_lateral_damping(&state)
@@ -693,11 +704,7 @@ impl CoupledModel {
                     for (g, p) in gt.iter_mut().zip(phi_t) {
                         *g = h * p;
                     }
-                    // gᵀM⁻¹g over the block: the modes of each beam share one modal mass.
-                    d.block_inverse_mass = Some(
-                        dot1(phi_y, phi_y) / self.track_l.bending.modal_mass
-                            + h * h * dot1(phi_t, phi_t) / self.track_l.torsion.modal_mass,
-                    );
+                    d.block_inverse_mass = Some(block_inverse_mass);
                     self.normal_force[i][j][s] = n;
                     self.lateral_force[i][j][s] = fy;
                     apply(w, &rc, &[fx, fy, n], f);
@@ -1279,30 +1286,24 @@ impl CoupledModel {
 /// undefined and the creep forces are zero (statics of a vehicle at rest).
 impl TangentialContact for super::creep::WheelRailContactModel {
     fn forces(&self, w: &WheelContactState) -> [f64; 2] {
-        self.contact_forces(w, None)
+        self.contact_forces_and_damping(w).0
     }
 
-    /// The two evaluations of the default share the load's contact ellipse and Kalker
-    /// coefficients (the probe changes only the lateral velocity): the same numbers as
-    /// `forces` then `lateral_damping`.
+    /// Analytic: −∂F_y/∂ẏ = −(∂F_y/∂ξ_y)/V, the tangent of the saturation law
+    /// ([`super::creep::she_saturate_tangent`]; ξ_y = ẏ/V − ψ, and neither the flange spring
+    /// nor the normal force's lateral part depends on ẏ). Tested against central differences.
+    fn lateral_damping(&self, w: &WheelContactState, _f: [f64; 2]) -> f64 {
+        self.contact_forces_and_damping(w).1
+    }
+
     fn forces_and_lateral_damping(&self, w: &WheelContactState) -> ([f64; 2], f64) {
-        let load = w.normal_force;
-        let coefficients = (load.is_finite() && load >= 0.0).then(|| self.coefficients(load));
-        let f = self.contact_forces(w, coefficients.as_ref());
-        let (du, w2) = lateral_damping_probe(w);
-        let f2 = self.contact_forces(&w2, coefficients.as_ref());
-        (f, lateral_damping_of(du, f, f2))
+        self.contact_forces_and_damping(w)
     }
 }
 
 impl super::creep::WheelRailContactModel {
-    /// [`TangentialContact::forces`], with the Kalker coefficients of the state's normal load
-    /// when the caller has them.
-    fn contact_forces(
-        &self,
-        w: &WheelContactState,
-        coefficients: Option<&super::creep::CreepCoefficients>,
-    ) -> [f64; 2] {
+    /// [`TangentialContact::forces`] and [`TangentialContact::lateral_damping`] in one pass.
+    fn contact_forces_and_damping(&self, w: &WheelContactState) -> ([f64; 2], f64) {
         use super::creep::{Side, WheelsetKinematics};
         let side = if w.side == 0 { Side::Left } else { Side::Right };
         let y = w.lateral_shift;
@@ -1311,7 +1312,7 @@ impl super::creep::WheelRailContactModel {
         let flange =
             super::creep::flange_force(side, y, self.flange_clearance, self.flange_stiffness);
         if w.speed <= 0.0 || w.normal_force <= 0.0 {
-            return [0.0, normal_lateral + flange];
+            return ([0.0, normal_lateral + flange], 0.0);
         }
         let k = WheelsetKinematics {
             speed: w.speed,
@@ -1322,14 +1323,31 @@ impl super::creep::WheelRailContactModel {
         };
         // Inputs are finite here (the integrator stops on non-finite states), so the creep
         // routines' error branches cannot trigger; keep the normal-force part if they did.
-        match super::creep::wheelset_creepages(&self.geometry, &k).and_then(
-            |c| match coefficients {
-                Some(k) => self.wheel_forces_with(side, w.normal_force, &c[w.side], y, k),
-                None => self.wheel_forces(side, w.normal_force, &c[w.side], y),
-            },
-        ) {
-            Ok(f) => [f.creep.fx, f.lateral() + normal_lateral],
-            Err(_) => [0.0, normal_lateral + flange],
+        debug_assert!(
+            !w.normal_force.is_finite()
+                || (w.normal_force_cbrt.powi(3) - w.normal_force).abs() <= 1e-12 * w.normal_force,
+            "normal_force_cbrt {} is not the cube root of {}",
+            w.normal_force_cbrt,
+            w.normal_force
+        );
+        let coefficients = self.coefficients_from_cbrt(w.normal_force_cbrt);
+        match super::creep::wheelset_creepages(&self.geometry, &k).and_then(|c| {
+            self.wheel_forces_and_lateral_tangent(
+                side,
+                w.normal_force,
+                &c[w.side],
+                y,
+                &coefficients,
+            )
+        }) {
+            Ok((f, d_fy)) => {
+                let c = -d_fy / w.speed;
+                (
+                    [f.creep.fx, f.lateral() + normal_lateral],
+                    if c.is_finite() { c.max(0.0) } else { 0.0 },
+                )
+            }
+            Err(_) => ([0.0, normal_lateral + flange], 0.0),
         }
     }
 }

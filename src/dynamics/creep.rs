@@ -560,19 +560,74 @@ pub fn she_saturate(linear: &CreepForces, mu: f64, load: f64) -> Result<CreepFor
     if load == 0.0 {
         return Ok(CreepForces::default());
     }
-    let resultant = linear.fx.hypot(linear.fy);
+    Ok(she_saturate_tangent(linear, mu, load, &CreepForces::default())?.0)
+}
+
+/// Derivative of ε(β) β's factor: dε/dβ = −1/3 + 2β/27 for β ≤ 3, −1/β² beyond.
+#[inline]
+fn she_factor_slope(beta: f64) -> f64 {
+    if beta <= 3.0 {
+        -1.0 / 3.0 + 2.0 * beta / 27.0
+    } else {
+        -1.0 / (beta * beta)
+    }
+}
+
+/// [`she_saturate`] and its derivative along a change `d_linear` of the linear forces (what
+/// the forces change by, to first order, when the linear forces change by `d_linear`):
+/// dF = ε dF_lin + F_lin ε'(β) dβ, dβ = (Fx dFx + Fy dFy)/(|F_lin| μN) (dβ = 0 at
+/// F_lin = 0, where F_lin ε'(β) dβ vanishes anyway). The resultant is √(Fx² + Fy²) (no
+/// overflow: creep forces are far below 1e150 N).
+#[inline]
+pub fn she_saturate_tangent(
+    linear: &CreepForces,
+    mu: f64,
+    load: f64,
+    d_linear: &CreepForces,
+) -> Result<(CreepForces, CreepForces)> {
+    if !(mu.is_finite() && mu > 0.0) {
+        return Err(
+            InputError::new("friction coefficient μ must be finite and > 0")
+                .value(mu)
+                .into(),
+        );
+    }
+    if !load.is_finite() || load < 0.0 {
+        return Err(InputError::new("normal load must be finite and ≥ 0 N")
+            .value(load)
+            .into());
+    }
+    if load == 0.0 {
+        return Ok((CreepForces::default(), CreepForces::default()));
+    }
+    let resultant = (linear.fx * linear.fx + linear.fy * linear.fy).sqrt();
     if !resultant.is_finite() || !linear.mz.is_finite() {
         return Err(Error::numerical(
             "creep forces",
             format!("non-finite linear creep force ({linear:?})"),
         ));
     }
-    let eps = she_factor(resultant / (mu * load));
-    Ok(CreepForces {
-        fx: eps * linear.fx,
-        fy: eps * linear.fy,
-        mz: eps * linear.mz,
-    })
+    let capacity = mu * load;
+    let beta = resultant / capacity;
+    let eps = she_factor(beta);
+    let d_beta = if resultant > 0.0 {
+        (linear.fx * d_linear.fx + linear.fy * d_linear.fy) / (resultant * capacity)
+    } else {
+        0.0
+    };
+    let d_eps = she_factor_slope(beta) * d_beta;
+    Ok((
+        CreepForces {
+            fx: eps * linear.fx,
+            fy: eps * linear.fy,
+            mz: eps * linear.mz,
+        },
+        CreepForces {
+            fx: eps * d_linear.fx + d_eps * linear.fx,
+            fy: eps * d_linear.fy + d_eps * linear.fy,
+            mz: eps * d_linear.mz + d_eps * linear.mz,
+        },
+    ))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -821,7 +876,17 @@ impl WheelRailContactModel {
     /// Creep coefficients at normal load N (≥ 0).
     #[inline]
     pub fn coefficients(&self, load: f64) -> CreepCoefficients {
-        let (a, b) = self.semi_axes(load);
+        self.coefficients_from_cbrt(load.max(0.0).cbrt())
+    }
+
+    /// [`Self::coefficients`] from the load's cube root N^(1/3) (≥ 0), when the caller has it
+    /// (the Hertz law gives it without a cube root).
+    #[inline]
+    pub fn coefficients_from_cbrt(&self, load_cbrt: f64) -> CreepCoefficients {
+        let (a, b) = (
+            self.unit_ellipse.0 * load_cbrt,
+            self.unit_ellipse.1 * load_cbrt,
+        );
         CreepCoefficients::new(self.elastic.shear_modulus, a, b, &self.kalker)
     }
 
@@ -853,6 +918,22 @@ impl WheelRailContactModel {
         lateral_shift: f64,
         coefficients: &CreepCoefficients,
     ) -> Result<WheelForces> {
+        Ok(self
+            .wheel_forces_and_lateral_tangent(side, load, creep, lateral_shift, coefficients)?
+            .0)
+    }
+
+    /// [`Self::wheel_forces_with`] and ∂F_y/∂ξ_y, the derivative of the saturated lateral creep
+    /// force in the lateral creepage (N; the linear forces change by (0, −f22, f23) per unit
+    /// ξ_y; the flange spring does not depend on it).
+    pub fn wheel_forces_and_lateral_tangent(
+        &self,
+        side: Side,
+        load: f64,
+        creep: &Creepages,
+        lateral_shift: f64,
+        coefficients: &CreepCoefficients,
+    ) -> Result<(WheelForces, f64)> {
         if !load.is_finite() || load < 0.0 {
             return Err(InputError::new("normal load must be finite and ≥ 0 N")
                 .value(load)
@@ -870,17 +951,26 @@ impl WheelRailContactModel {
         }
         let coefficients = *coefficients;
         let linear = linear_creep_forces(&coefficients, creep);
-        let creep_forces = she_saturate(&linear, self.friction, load)?;
-        Ok(WheelForces {
-            creep: creep_forces,
-            flange_lateral: flange_force(
-                side,
-                lateral_shift,
-                self.flange_clearance,
-                self.flange_stiffness,
-            ),
-            coefficients,
-        })
+        let d_linear = CreepForces {
+            fx: 0.0,
+            fy: -coefficients.f22,
+            mz: coefficients.f23,
+        };
+        let (creep_forces, d_creep) =
+            she_saturate_tangent(&linear, self.friction, load, &d_linear)?;
+        Ok((
+            WheelForces {
+                creep: creep_forces,
+                flange_lateral: flange_force(
+                    side,
+                    lateral_shift,
+                    self.flange_clearance,
+                    self.flange_stiffness,
+                ),
+                coefficients,
+            },
+            d_creep.fy,
+        ))
     }
 }
 

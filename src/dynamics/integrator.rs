@@ -59,56 +59,24 @@ pub struct ImplicitDamper {
 }
 
 impl ImplicitDamper {
-    /// gᵀ w.
+    /// gᵀ w (the block on the sixteen accumulators of [`super::dot`]: it is a few hundred
+    /// terms).
     #[inline]
     fn dot(&self, w: &[f64]) -> f64 {
-        let mut s: f64 = self.head.iter().map(|&(i, g)| g * w[i]).sum();
-        let b = &w[self.block_start..self.block_start + self.block.len()];
-        // Four accumulators: the block is a few hundred terms.
-        let mut acc = [0.0; 4];
-        let mut ch = self.block.chunks_exact(4);
-        let mut cw = b.chunks_exact(4);
-        for (g, x) in (&mut ch).zip(&mut cw) {
-            for k in 0..4 {
-                acc[k] += g[k] * x[k];
-            }
-        }
-        for (g, x) in ch.remainder().iter().zip(cw.remainder()) {
-            s += g * x;
-        }
-        s + (acc[0] + acc[1]) + (acc[2] + acc[3])
+        let head: f64 = self.head.iter().map(|&(i, g)| g * w[i]).sum();
+        let o = self.block_start;
+        head + super::dot::dot1(&self.block, &w[o..o + self.block.len()])
     }
 
     /// (gᵀ a, gᵀ b) in one pass over the block, each summed exactly as [`Self::dot`] sums it.
     #[inline(always)]
     fn dot_pair(&self, a: &[f64], b: &[f64]) -> (f64, f64) {
-        let mut sa: f64 = self.head.iter().map(|&(i, g)| g * a[i]).sum();
-        let mut sb: f64 = self.head.iter().map(|&(i, g)| g * b[i]).sum();
+        let ha: f64 = self.head.iter().map(|&(i, g)| g * a[i]).sum();
+        let hb: f64 = self.head.iter().map(|&(i, g)| g * b[i]).sum();
         let o = self.block_start;
         let n = self.block.len();
-        let (ba, bb) = (&a[o..o + n], &b[o..o + n]);
-        let (mut acc_a, mut acc_b) = ([0.0; 4], [0.0; 4]);
-        let mut cg = self.block.chunks_exact(4);
-        let (mut ca, mut cb) = (ba.chunks_exact(4), bb.chunks_exact(4));
-        for ((g, x), y) in (&mut cg).zip(&mut ca).zip(&mut cb) {
-            for k in 0..4 {
-                acc_a[k] += g[k] * x[k];
-                acc_b[k] += g[k] * y[k];
-            }
-        }
-        for ((g, x), y) in cg
-            .remainder()
-            .iter()
-            .zip(ca.remainder())
-            .zip(cb.remainder())
-        {
-            sa += g * x;
-            sb += g * y;
-        }
-        (
-            sa + (acc_a[0] + acc_a[1]) + (acc_a[2] + acc_a[3]),
-            sb + (acc_b[0] + acc_b[1]) + (acc_b[2] + acc_b[3]),
-        )
+        let (da, db) = super::dot::dot2(&self.block, &a[o..o + n], &b[o..o + n]);
+        (ha + da, hb + db)
     }
 
     /// [`Self::apply_inverse`] on `a` and on `b` in one pass over the block: the same numbers
@@ -323,6 +291,12 @@ pub struct Zhai {
     av: Vec<f64>,
     /// gᵀM⁻¹g per implicit damper (scratch).
     gmg: Vec<f64>,
+    /// The state ranges [start, end) that the implicit dampers touch (blocks and heads, sorted
+    /// and merged), for the damper structure described by `damper_shape`.
+    damper_cover: Vec<(usize, usize)>,
+    /// Per damper: block start, block length, head length, head indices (what `damper_cover`
+    /// was computed from; the coupled model keeps it fixed, so it is rebuilt only on change).
+    damper_shape: Vec<usize>,
     pub steps: u64,
     first: bool,
     /// |x| above which a state counts as runaway, per DOF (set from the static state).
@@ -346,6 +320,8 @@ impl Zhai {
             ax: vec![0.0; n],
             av: vec![0.0; n],
             gmg: Vec::new(),
+            damper_cover: Vec::new(),
+            damper_shape: Vec::new(),
             steps: 0,
             first: true,
             runaway: vec![f64::INFINITY; n],
@@ -392,7 +368,11 @@ impl Zhai {
             .zip(&self.runaway)
         {
             *a = f * im;
-            bad |= !(x.is_finite() & v.is_finite() & a.is_finite()) | (x.abs() > *r);
+            // Finite and inside the runaway bound, as floating-point compares (|y| ≤ MAX is
+            // false exactly for ±∞ and NaN; `is_finite` compiles to integer compares, which
+            // AVX does only on half registers): x finite with |x| ≤ r, v and a finite.
+            let ok = (x.abs() <= r.min(f64::MAX)) & (v.abs() <= f64::MAX) & (a.abs() <= f64::MAX);
+            bad |= !ok;
         }
         !bad
     }
@@ -438,31 +418,93 @@ impl Zhai {
                 *v += (1.0 + phi) * a * dt - phi * ap * dt;
             }
         } else {
-            for (((ax, av), &a), &ap) in self
-                .ax
-                .iter_mut()
-                .zip(self.av.iter_mut())
-                .zip(&self.a)
-                .zip(&self.a_prev)
-            {
-                *ax = (0.5 + psi) * a - psi * ap;
-                *av = (1.0 + phi) * a - phi * ap;
+            // The explicit increments ax, av are stored only where a damper acts; elsewhere
+            // the update uses them at once (the same operations, so the same numbers).
+            if !Self::shape_matches(dampers, &self.damper_shape) {
+                (self.damper_shape, self.damper_cover) = Self::damper_cover(dampers);
+            }
+            let n = self.x.len();
+            let mut done = 0;
+            for &(start, end) in self.damper_cover.iter().chain(&[(n, n)]) {
+                for (((x, v), &a), &ap) in self.x[done..start]
+                    .iter_mut()
+                    .zip(self.v[done..start].iter_mut())
+                    .zip(&self.a[done..start])
+                    .zip(&self.a_prev[done..start])
+                {
+                    let ax = (0.5 + psi) * a - psi * ap;
+                    let av = (1.0 + phi) * a - phi * ap;
+                    *x += *v * dt + ax * dt2;
+                    *v += av * dt;
+                }
+                for (((ax, av), &a), &ap) in self.ax[start..end]
+                    .iter_mut()
+                    .zip(self.av[start..end].iter_mut())
+                    .zip(&self.a[start..end])
+                    .zip(&self.a_prev[start..end])
+                {
+                    *ax = (0.5 + psi) * a - psi * ap;
+                    *av = (1.0 + phi) * a - phi * ap;
+                }
+                done = end;
             }
             ImplicitDamper::inverse_masses(dampers, &self.inv_m, &mut self.gmg);
             for (d, &gmg) in dampers.iter().zip(&self.gmg) {
                 d.apply_inverse_pair(dt, &self.inv_m, gmg, &mut self.ax, &mut self.av);
             }
-            for (((x, v), &ax), &av) in self
-                .x
-                .iter_mut()
-                .zip(self.v.iter_mut())
-                .zip(&self.ax)
-                .zip(&self.av)
-            {
-                *x += *v * dt + ax * dt2;
-                *v += av * dt;
+            for &(start, end) in &self.damper_cover {
+                for (((x, v), &ax), &av) in self.x[start..end]
+                    .iter_mut()
+                    .zip(self.v[start..end].iter_mut())
+                    .zip(&self.ax[start..end])
+                    .zip(&self.av[start..end])
+                {
+                    *x += *v * dt + ax * dt2;
+                    *v += av * dt;
+                }
             }
         }
+    }
+
+    /// Whether `shape` describes the dampers' blocks and heads (see `damper_shape`).
+    fn shape_matches(dampers: &[ImplicitDamper], shape: &[usize]) -> bool {
+        let mut it = shape.iter().copied();
+        for d in dampers {
+            if it.next() != Some(d.block_start)
+                || it.next() != Some(d.block.len())
+                || it.next() != Some(d.head.len())
+            {
+                return false;
+            }
+            for &(i, _) in &d.head {
+                if it.next() != Some(i) {
+                    return false;
+                }
+            }
+        }
+        it.next().is_none() && !dampers.is_empty()
+    }
+
+    /// The dampers' shape and the sorted, merged ranges of the state they touch.
+    #[cold]
+    fn damper_cover(dampers: &[ImplicitDamper]) -> (Vec<usize>, Vec<(usize, usize)>) {
+        let mut shape = Vec::new();
+        let mut ranges = Vec::new();
+        for d in dampers {
+            shape.extend([d.block_start, d.block.len(), d.head.len()]);
+            shape.extend(d.head.iter().map(|&(i, _)| i));
+            ranges.push((d.block_start, d.block_start + d.block.len()));
+            ranges.extend(d.head.iter().map(|&(i, _)| (i, i + 1)));
+        }
+        ranges.sort_unstable();
+        let mut cover: Vec<(usize, usize)> = Vec::with_capacity(ranges.len());
+        for (start, end) in ranges {
+            match cover.last_mut() {
+                Some(last) if start <= last.1 => last.1 = last.1.max(end),
+                _ => cover.push((start, end)),
+            }
+        }
+        (shape, cover)
     }
 
     /// One step. Fails, naming the time and the degree of freedom, when the state becomes

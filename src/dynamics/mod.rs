@@ -8,6 +8,7 @@ pub mod cases;
 pub mod contact;
 pub mod coupled;
 pub mod creep;
+pub mod dot;
 pub mod excitation_input;
 pub mod flexible_wheelset;
 pub mod health;

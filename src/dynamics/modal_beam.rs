@@ -8,6 +8,7 @@
 //! The number of modes is chosen from a cut-off frequency: every mode whose free-beam frequency
 //! lies below `f_max` is kept (the issue requires at least every mode up to 2 kHz).
 
+pub use super::dot::{dot1, dot2};
 use std::f64::consts::PI;
 use wide::f64x4;
 
@@ -142,26 +143,6 @@ impl ModalBeam {
     }
 }
 
-/// φ·a with four independent accumulators (see [`dot2`]).
-#[inline]
-pub fn dot1(phi: &[f64], a: &[f64]) -> f64 {
-    let n = phi.len().min(a.len());
-    let (phi, a) = (&phi[..n], &a[..n]);
-    let mut sa = [0.0f64; 4];
-    let (pc, ac) = (phi.chunks_exact(4), a.chunks_exact(4));
-    let (pr, ar) = (pc.remainder(), ac.remainder());
-    for (p, x) in pc.zip(ac) {
-        for l in 0..4 {
-            sa[l] += p[l] * x[l];
-        }
-    }
-    let mut ra = (sa[0] + sa[1]) + (sa[2] + sa[3]);
-    for (p, x) in pr.iter().zip(ar) {
-        ra += p * x;
-    }
-    ra
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -223,52 +204,6 @@ mod tests {
             (6.624e6 * kn.powi(4) / 60.64).sqrt()
         };
         assert!(next > 2.0 * PI * 2000.0);
-    }
-}
-
-/// (φ·a, φ·b) with four independent accumulators per sum, so that the compiler can vectorise
-/// the reductions (a single accumulator forces sequential floating-point adds). Hot path of
-/// every track force evaluation.
-#[inline]
-pub fn dot2(phi: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
-    let n = phi.len().min(a.len()).min(b.len());
-    let (phi, a, b) = (&phi[..n], &a[..n], &b[..n]);
-    let mut sa = [0.0f64; 4];
-    let mut sb = [0.0f64; 4];
-    let (pc, ac, bc) = (phi.chunks_exact(4), a.chunks_exact(4), b.chunks_exact(4));
-    let (pr, ar, br) = (pc.remainder(), ac.remainder(), bc.remainder());
-    for ((p, x), y) in pc.zip(ac).zip(bc) {
-        for l in 0..4 {
-            sa[l] += p[l] * x[l];
-            sb[l] += p[l] * y[l];
-        }
-    }
-    let (mut ra, mut rb) = (
-        (sa[0] + sa[1]) + (sa[2] + sa[3]),
-        (sb[0] + sb[1]) + (sb[2] + sb[3]),
-    );
-    for ((p, x), y) in pr.iter().zip(ar).zip(br) {
-        ra += p * x;
-        rb += p * y;
-    }
-    (ra, rb)
-}
-
-#[cfg(test)]
-mod dot_tests {
-    use super::dot2;
-
-    #[test]
-    fn dot2_matches_plain_sums() {
-        for n in [0usize, 1, 3, 4, 7, 58, 145] {
-            let phi: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
-            let a: Vec<f64> = (0..n).map(|i| (i as f64 * 1.3).cos()).collect();
-            let b: Vec<f64> = (0..n).map(|i| 1.0 / (1.0 + i as f64)).collect();
-            let (x, y) = dot2(&phi, &a, &b);
-            let xa: f64 = phi.iter().zip(&a).map(|(p, q)| p * q).sum();
-            let yb: f64 = phi.iter().zip(&b).map(|(p, q)| p * q).sum();
-            assert!((x - xa).abs() < 1e-12 && (y - yb).abs() < 1e-12, "n={n}");
-        }
     }
 }
 

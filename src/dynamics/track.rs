@@ -15,6 +15,18 @@
 //! Zhai's shear coupling between neighbouring ballast masses is left out. Displacements are
 //! measured from the unloaded track under its own weight; upwards is positive.
 //!
+//! **Support masses in sine coordinates.** The supports sit at x_s = (s + ½)·spacing, where the
+//! rail's mode shapes are sin(k θ_s), θ_s = π(s + ½)/S, and fold onto S coefficients q̃_j
+//! ([`SupportGrid`]). Each chain level's displacements are held the same way,
+//! z_s = Σ_j sin(j θ_s) ζ_j (j = 1..S: the DST-II basis, invertible and orthogonal,
+//! Σ_s sin(j θ_s) sin(j' θ_s) = g_j δ_jj', g_j = S/2, g_S = S). Every support has the same
+//! chain, so on these coordinates each element's force is its law on coefficient j alone times
+//! g_j (pad: g_j[k(q̃_j − ζ_j) + c(q̃̇_j − ζ̇_j)]), the masses are m·g_j (diagonal), and the
+//! time stepper needs no transform between coefficients and supports: an exact change of
+//! coordinates (model revision 9), the same dynamics as the support-by-support masses.
+//! [`VerticalTrack::forces_direct`] and [`VerticalTrack::matrices`] work support by support
+//! and are the reference; [`VerticalTrack::support_displacements`] gives the physical values.
+//!
 //! **Finite length.** The beam is simply supported at both ends of a window of `supports`
 //! fastener spacings, supports at (i + ½)·spacing. Rail deflection under a wheel decays like
 //! e^(−βx) with 1/β ≈ 0.7 m, so ends placed ≥ 10 m from every wheel (e^(−14) ≈ 10⁻⁶) do not
@@ -125,8 +137,10 @@ pub struct VerticalTrack {
     pub chain: Vec<Kelvin>,
     /// Mode shapes at the supports, row-major [support][mode].
     shapes: Vec<f64>,
-    /// Modal ↔ support transforms of the time stepper (see [`SupportGrid`]).
+    /// The rail's folded coefficients (see [`SupportGrid`]).
     grid: SupportGrid,
+    /// Σ_s sin²(j θ_s) per sine coefficient j = 1..S ([`SupportGrid::gram`]).
+    gram: Vec<f64>,
 }
 
 impl VerticalTrack {
@@ -172,6 +186,7 @@ impl VerticalTrack {
             beam.shapes(x, &mut shapes[s * n..(s + 1) * n]);
         }
         let grid = SupportGrid::new(opt.supports);
+        let gram = (1..=opt.supports).map(|j| grid.gram(j)).collect();
         VerticalTrack {
             beam,
             spacing,
@@ -180,6 +195,7 @@ impl VerticalTrack {
             chain,
             shapes,
             grid,
+            gram,
         }
     }
 
@@ -187,8 +203,9 @@ impl VerticalTrack {
         self.beam.modes()
     }
 
-    /// Degrees of freedom of one rail: modal coordinates, then the support masses
-    /// (support-major: support 0's chain, support 1's chain, …).
+    /// Degrees of freedom of one rail: modal coordinates, then the support masses in sine
+    /// coordinates (coefficient-major: coefficient 1's chain, coefficient 2's chain, …; see
+    /// the module note).
     pub fn dofs(&self) -> usize {
         self.modes() + self.support_x.len() * self.chain_masses.len()
     }
@@ -204,39 +221,74 @@ impl VerticalTrack {
         &self.shapes[s * n..(s + 1) * n]
     }
 
+    /// sin(j θ_s), θ_s = π(s + ½)/S: the support displacement of sine coordinate j (1..S) at
+    /// support s, and the rail's mode shape j there.
+    pub fn support_sine(&self, j: usize, s: usize) -> f64 {
+        let sn = self.support_x.len();
+        (j as f64 * std::f64::consts::PI * (s as f64 + 0.5) / sn as f64).sin()
+    }
+
+    /// Σ_s sin²(j θ_s) of sine coordinate j (1..S).
+    pub fn sine_gram(&self, j: usize) -> f64 {
+        self.gram[j - 1]
+    }
+
+    /// Index (in one rail's slice) of chain level `e` of sine coordinate `j` (1..S).
+    pub fn chain_dof(&self, j: usize, e: usize) -> usize {
+        self.modes() + (j - 1) * self.chain_masses.len() + e
+    }
+
+    /// The support masses' physical displacements from their sine coordinates (one rail's
+    /// slice `x`): `out[s·m + e]` = chain level e at support s, = Σ_j sin(j θ_s) ζ_{j,e}.
+    /// A direct sum, O(S²) (for reference paths, energy and tests, not the time stepper).
+    pub fn support_displacements(&self, x: &[f64]) -> Vec<f64> {
+        let (sn, m) = (self.support_x.len(), self.chain_masses.len());
+        let mut out = vec![0.0; sn * m];
+        for s in 0..sn {
+            for j in 1..=sn {
+                let sine = self.support_sine(j, s);
+                for e in 0..m {
+                    out[s * m + e] += sine * x[self.chain_dof(j, e)];
+                }
+            }
+        }
+        out
+    }
+
     /// Mass, stiffness and damping matrices of one rail with its supports (for frequency-domain
     /// and static analysis; the time stepper uses the same terms without assembling them).
+    /// Assembled support by support from the physical chain (the rail's mode shapes and the
+    /// sine table at each support), so it is an independent check of the time stepper's
+    /// per-coefficient laws.
     pub fn matrices(&self) -> (DVector<f64>, DMatrix<f64>, DMatrix<f64>) {
         let n = self.modes();
+        let sn = self.support_x.len();
         let m = self.chain_masses.len();
         let dofs = self.dofs();
-        let mut mass = DVector::zeros(dofs);
+        let mass = DVector::from_vec(self.masses());
         let mut k = DMatrix::zeros(dofs, dofs);
         let mut c = DMatrix::zeros(dofs, dofs);
         for i in 0..n {
-            mass[i] = self.beam.modal_mass;
             k[(i, i)] += self.beam.modal_stiffness[i];
         }
-        // Adds element e between generalised displacements given as (index or rail, weight) lists.
-        for s in 0..self.support_x.len() {
+        let mut coeffs: Vec<(usize, f64)> = Vec::with_capacity(n + 2 * sn);
+        for s in 0..sn {
             let phi = self.support_shapes(s);
-            let base = n + s * m;
-            for j in 0..m {
-                mass[base + j] = self.chain_masses[j];
-            }
             for (e, el) in self.chain.iter().enumerate() {
-                // Element e joins "upper" (rail for e = 0, else chain mass e−1) to "lower"
-                // (chain mass e, or ground when e = m).
-                let mut coeffs: Vec<(usize, f64)> = Vec::new();
+                // Element e joins "upper" (the rail for e = 0, else chain level e − 1) to
+                // "lower" (chain level e, or ground when e = m), each a combination of
+                // generalised coordinates at this support.
+                coeffs.clear();
                 if e == 0 {
-                    for (i, &p) in phi.iter().enumerate() {
-                        coeffs.push((i, p));
-                    }
+                    coeffs.extend(phi.iter().copied().enumerate());
                 } else {
-                    coeffs.push((base + e - 1, 1.0));
+                    coeffs.extend(
+                        (1..=sn).map(|j| (self.chain_dof(j, e - 1), self.support_sine(j, s))),
+                    );
                 }
                 if e < m {
-                    coeffs.push((base + e, -1.0));
+                    coeffs
+                        .extend((1..=sn).map(|j| (self.chain_dof(j, e), -self.support_sine(j, s))));
                 }
                 for &(a, wa) in &coeffs {
                     for &(b, wb) in &coeffs {
@@ -296,8 +348,8 @@ impl VerticalTrack {
     /// Track forces for one rail in the time stepper: modal and support-mass forces from the
     /// rail's own stiffness, the pads and the support chains, written into `f` (overwritten).
     /// `x`, `v`, `f` are this rail's slice of the state (layout of [`VerticalTrack::dofs`]).
-    /// The rail's displacement at the supports and the modal forces of the pad forces go through
-    /// the folded transforms of [`SupportGrid`] (O(supports² + modes)); no allocation.
+    /// On the folded coefficients every pad and chain law acts on one sine coordinate alone
+    /// (see the module note): O(supports + modes), no transform to the supports, no allocation.
     pub fn forces(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
         rail_forces(self, x, v, f)
     }
@@ -305,137 +357,163 @@ impl VerticalTrack {
 
 impl RailForces for VerticalTrack {
     fn scratch_len(&self) -> usize {
-        7 * self.grid.supports()
+        3 * self.grid.supports()
     }
 
     #[inline(always)]
     fn forces_with(&self, x: &[f64], v: &[f64], f: &mut [f64], buf: &mut [f64]) {
         let n = self.modes();
-        for ((f, k), x) in f[..n].iter_mut().zip(&self.beam.modal_stiffness).zip(x) {
+        let (fr, fc) = f.split_at_mut(n);
+        for ((f, k), x) in fr.iter_mut().zip(&self.beam.modal_stiffness).zip(x) {
             *f = -k * x;
         }
         let g = &self.grid;
         let sn = g.supports();
-        let (q, buf) = buf.split_at_mut(2 * sn);
-        // Folded displacement and velocity, permuted and interleaved per coefficient.
-        let q = q.as_chunks_mut::<2>().0;
         let (w, buf) = buf.split_at_mut(sn);
         let (wd, buf) = buf.split_at_mut(sn);
-        let (ft, buf) = buf.split_at_mut(sn);
-        let (nat, nat_d) = buf[..2 * sn].split_at_mut(sn);
-        g.fold_natural(&x[..n], nat);
-        g.fold_natural(&v[..n], nat_d);
-        g.permute([nat, nat_d], q);
-        g.to_supports(q, [w, wd]);
-        if self.chain_masses.len() == 1 {
-            // One mass per support (the slab): the loop of `chain_forces` over contiguous
-            // state, the same operations in the same order.
-            let (k0, c0, k1, c1) = (
-                self.chain[0].k,
-                self.chain[0].c,
-                self.chain[1].k,
-                self.chain[1].c,
-            );
-            let (z, zd) = (&x[n..n + sn], &v[n..n + sn]);
-            for ((((w, &wd), &z), &zd), fs) in w
-                .iter_mut()
-                .zip(wd.iter())
-                .zip(z)
-                .zip(zd)
-                .zip(f[n..n + sn].iter_mut())
-            {
-                let pad = k0 * (*w - z) + c0 * (wd - zd);
-                let fe = k1 * (z - 0.0) + c1 * (zd - 0.0);
-                *fs = pad - fe;
-                // The pad force, into w.
-                *w = pad;
+        let pad = &mut buf[..sn];
+        // Folded rail displacement and velocity (natural order j = 1..S).
+        g.fold_natural(&x[..n], w);
+        g.fold_natural(&v[..n], wd);
+        let (z, zd) = (&x[n..], &v[n..]);
+        let m = self.chain_masses.len();
+        match m {
+            0 => {
+                let (k0, c0) = (self.chain[0].k, self.chain[0].c);
+                for (((p, &w), &wd), &gram) in pad.iter_mut().zip(&*w).zip(&*wd).zip(&self.gram) {
+                    *p = gram * (k0 * w + c0 * wd);
+                }
             }
-        } else {
-            for s in 0..sn {
-                // The pad force, into w.
-                w[s] = self.chain_forces(s, w[s], wd[s], x, v, f);
+            1 => {
+                // One mass per support (the slab): the loop of `chain_forces` for m = 1 over
+                // contiguous state, the same operations in the same order.
+                let (k0, c0, k1, c1) = (
+                    self.chain[0].k,
+                    self.chain[0].c,
+                    self.chain[1].k,
+                    self.chain[1].c,
+                );
+                for (((((p, fs), (&w, &wd)), &z), &zd), &gram) in pad
+                    .iter_mut()
+                    .zip(fc.iter_mut())
+                    .zip(w.iter().zip(wd.iter()))
+                    .zip(z)
+                    .zip(zd)
+                    .zip(&self.gram)
+                {
+                    let pd = gram * (k0 * (w - z) + c0 * (wd - zd));
+                    let fe = gram * (k1 * z + c1 * zd);
+                    *fs = pd - fe;
+                    *p = pd;
+                }
+            }
+            _ => {
+                for j in 0..sn {
+                    let r = j * m..(j + 1) * m;
+                    pad[j] = self.chain_forces(
+                        self.gram[j],
+                        w[j],
+                        wd[j],
+                        &z[r.clone()],
+                        &zd[r.clone()],
+                        &mut fc[r],
+                    );
+                }
             }
         }
-        g.from_supports([w], [ft]);
-        g.unpermute(ft, nat);
-        g.unfold_natural_sub(nat, &mut f[..n]);
+        g.unfold_natural_sub(pad, fr);
     }
 }
 
 impl VerticalTrack {
-    /// Forces of support `s`'s chain for rail displacement `w` and velocity `wd` there: writes
-    /// the chain masses' forces into `f` and returns the pad force (on the rail: −pad).
+    /// Forces of one support chain (chain levels `z`, `zd`, top first) under rail displacement
+    /// `w` and velocity `wd`, every element's force times `gram`: writes the chain masses'
+    /// forces into `out` and returns the pad force (on the rail: −pad). Physical at one support
+    /// with `gram` = 1; on sine coordinate j with `gram` = Σ_s sin²(j θ_s).
     #[inline]
-    fn chain_forces(&self, s: usize, w: f64, wd: f64, x: &[f64], v: &[f64], f: &mut [f64]) -> f64 {
-        let n = self.modes();
+    fn chain_forces(
+        &self,
+        gram: f64,
+        w: f64,
+        wd: f64,
+        z: &[f64],
+        zd: &[f64],
+        out: &mut [f64],
+    ) -> f64 {
         let m = self.chain_masses.len();
-        let base = n + s * m;
         // Element 0: rail ↔ first chain mass (or ground).
-        let (z0, zd0) = if m > 0 {
-            (x[base], v[base])
-        } else {
-            (0.0, 0.0)
-        };
-        let pad = self.chain[0].k * (w - z0) + self.chain[0].c * (wd - zd0);
+        let (z0, zd0) = if m > 0 { (z[0], zd[0]) } else { (0.0, 0.0) };
+        let pad = gram * (self.chain[0].k * (w - z0) + self.chain[0].c * (wd - zd0));
         if m > 0 {
-            f[base] = pad;
+            out[0] = pad;
             for e in 1..=m {
-                let (zu, zdu) = (x[base + e - 1], v[base + e - 1]);
-                let (zl, zdl) = if e < m {
-                    (x[base + e], v[base + e])
-                } else {
-                    (0.0, 0.0)
-                };
-                let fe = self.chain[e].k * (zu - zl) + self.chain[e].c * (zdu - zdl);
-                f[base + e - 1] -= fe;
+                let (zu, zdu) = (z[e - 1], zd[e - 1]);
+                let (zl, zdl) = if e < m { (z[e], zd[e]) } else { (0.0, 0.0) };
+                let fe = gram * (self.chain[e].k * (zu - zl) + self.chain[e].c * (zdu - zdl));
+                out[e - 1] -= fe;
                 if e < m {
-                    f[base + e] = fe;
+                    out[e] = fe;
                 }
             }
         }
         pad
     }
 
-    /// [`VerticalTrack::forces`] the direct way, with the mode shapes at every support (the
-    /// reference for the folded transforms).
+    /// [`VerticalTrack::forces`] the direct way: the rail's displacement from the mode shapes
+    /// at every support, the support masses' from the sine table, the chain laws support by
+    /// support, and their generalised forces summed back (the reference for the
+    /// per-coefficient laws).
     pub fn forces_direct(&self, x: &[f64], v: &[f64], f: &mut [f64]) {
         let n = self.modes();
+        let (sn, m) = (self.support_x.len(), self.chain_masses.len());
         for k in 0..n {
             f[k] = -self.beam.modal_stiffness[k] * x[k];
         }
-        for s in 0..self.support_x.len() {
+        f[n..self.dofs()].fill(0.0);
+        let (z, zd) = (self.support_displacements(x), self.support_displacements(v));
+        let mut out = vec![0.0; m];
+        for s in 0..sn {
             let phi = self.support_shapes(s);
             let (w, wd) = dot2(phi, &x[..n], &v[..n]);
-            let pad = self.chain_forces(s, w, wd, x, v, f);
+            let r = s * m..(s + 1) * m;
+            let pad = self.chain_forces(1.0, w, wd, &z[r.clone()], &zd[r], &mut out);
             for k in 0..n {
                 f[k] -= pad * phi[k];
+            }
+            for j in 1..=sn {
+                let sine = self.support_sine(j, s);
+                for (e, fe) in out.iter().enumerate() {
+                    f[self.chain_dof(j, e)] += sine * fe;
+                }
             }
         }
     }
 
-    /// Masses of one rail's degrees of freedom, in state order.
+    /// Masses of one rail's degrees of freedom, in state order: the modal mass, then chain
+    /// level e of sine coordinate j with m_e Σ_s sin²(j θ_s) (the support masses are equal, so
+    /// the sine coordinates' mass matrix is diagonal).
     pub fn masses(&self) -> Vec<f64> {
         let mut m = vec![self.beam.modal_mass; self.modes()];
-        for _ in 0..self.support_x.len() {
-            m.extend_from_slice(&self.chain_masses);
+        for &gram in &self.gram {
+            m.extend(self.chain_masses.iter().map(|mass| mass * gram));
         }
         m
     }
 
-    /// Potential energy stored in one rail and its supports, J.
+    /// Potential energy stored in one rail and its supports, J (support by support, physical).
     pub fn potential_energy(&self, x: &[f64]) -> f64 {
         let n = self.modes();
         let m = self.chain_masses.len();
         let mut e: f64 = (0..n)
             .map(|k| 0.5 * self.beam.modal_stiffness[k] * x[k] * x[k])
             .sum();
+        let z = self.support_displacements(x);
         for s in 0..self.support_x.len() {
             let phi = self.support_shapes(s);
             let w: f64 = (0..n).map(|k| phi[k] * x[k]).sum();
-            let base = n + s * m;
             let mut upper = w;
             for e_i in 0..=m {
-                let lower = if e_i < m { x[base + e_i] } else { 0.0 };
+                let lower = if e_i < m { z[s * m + e_i] } else { 0.0 };
                 e += 0.5 * self.chain[e_i].k * (upper - lower).powi(2);
                 upper = lower;
             }

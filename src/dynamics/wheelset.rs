@@ -263,7 +263,11 @@ impl Dynamics for WheelsetOnTrack {
                 format!("{rail} rail vertical mode {}", j + 1)
             } else {
                 let m = self.track.chain_masses.len().max(1);
-                format!("{rail} rail support {} mass {}", (j - n) / m, (j - n) % m)
+                format!(
+                    "{rail} rail support chain sine coordinate {} level {}",
+                    (j - n) / m + 1,
+                    (j - n) % m
+                )
             }
         } else if i == d.zw {
             "wheelset bounce".into()

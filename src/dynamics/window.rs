@@ -7,9 +7,10 @@
 //! q'_j = Σ_k T_jk q_k, T_jk = (2/L) ∫₀^(L−d) sin(kπ(ξ+d)/L) sin(jπξ/L) dξ, d = n·spacing,
 //! which is exact for the part of the old window that the new one keeps; the dropped part
 //! (behind the train) and the new part (ahead, undisturbed) hold no deflection when the margins
-//! exceed ~10 decay lengths of the rail (1/β ≈ 0.7 m). Support masses shift by n indices; the
-//! new supports ahead start at rest. Velocities and the integrator's stored accelerations are
-//! transformed the same way, so the two-step method continues without a restart.
+//! exceed ~10 decay lengths of the rail (1/β ≈ 0.7 m). Support masses shift by n indices (on
+//! their sine coordinates, an exact S × S map); the new supports ahead start at rest.
+//! Velocities and the integrator's stored accelerations are transformed the same way, so the
+//! two-step method continues without a restart.
 
 use super::modal_beam::ModalBeam;
 use super::track::VerticalTrack;
@@ -87,15 +88,38 @@ pub struct WindowShift {
     pub supports: usize,
     pub distance: f64,
     modal: ModalShift,
+    /// The support masses' shift by `supports` indices in sine coordinates (row-major S×S):
+    /// ζ'_j = Σ_k A_jk ζ_k, A_jk = (1/g_j) Σ_{s < S−d} sin(j θ_s) sin(k θ_{s+d}), which is
+    /// z'_s = z_{s+d} exactly (the sine table is orthogonal), with the d new supports at rest.
+    chain: Vec<f64>,
+    scratch: Vec<f64>,
 }
 
 impl WindowShift {
     pub fn new(track: &VerticalTrack, supports: usize) -> Self {
         let distance = supports as f64 * track.spacing;
+        let sn = track.support_x.len();
+        // sin(j θ_s), row j − 1.
+        let sines: Vec<f64> = (1..=sn)
+            .flat_map(|j| (0..sn).map(move |s| (j, s)))
+            .map(|(j, s)| track.support_sine(j, s))
+            .collect();
+        let kept = sn.saturating_sub(supports);
+        let mut chain = vec![0.0; sn * sn];
+        for j in 0..sn {
+            let row_j = &sines[j * sn..j * sn + kept];
+            for k in 0..sn {
+                let row_k = &sines[k * sn + supports.min(sn)..(k + 1) * sn];
+                let sum: f64 = row_j.iter().zip(row_k).map(|(a, b)| a * b).sum();
+                chain[j * sn + k] = sum / track.sine_gram(j + 1);
+            }
+        }
         WindowShift {
             supports,
             distance,
             modal: ModalShift::new(&track.beam, distance),
+            chain,
+            scratch: vec![0.0; 2 * sn],
         }
     }
 
@@ -103,14 +127,18 @@ impl WindowShift {
     pub fn apply(&mut self, track: &VerticalTrack, rail: &mut [f64]) {
         let n = track.modes();
         self.modal.apply(&mut rail[..n]);
-        let m = track.chain_masses.len();
-        if m > 0 {
-            let s_all = track.support_x.len();
-            let shift = self.supports * m;
-            let chain = &mut rail[n..n + s_all * m];
-            chain.copy_within(shift.., 0);
-            let len = chain.len();
-            chain[len - shift..].fill(0.0);
+        let sn = track.support_x.len();
+        let (old, new) = self.scratch.split_at_mut(sn);
+        for e in 0..track.chain_masses.len() {
+            for (j, o) in old.iter_mut().enumerate() {
+                *o = rail[track.chain_dof(j + 1, e)];
+            }
+            for (row, o) in self.chain.chunks_exact(sn).zip(new.iter_mut()) {
+                *o = row.iter().zip(&*old).map(|(a, b)| a * b).sum();
+            }
+            for (j, o) in new.iter().enumerate() {
+                rail[track.chain_dof(j + 1, e)] = *o;
+            }
         }
     }
 }
@@ -176,7 +204,11 @@ mod tests {
         let w_ref: Vec<f64> = (0..50)
             .map(|i| before(10.0 + 0.2 * i as f64, &state))
             .collect();
-        let chain_before = state[n + 12];
+        // A slab displacement at every support (the bowl's own slab is ~1e-3 of the rail).
+        for j in 1..=40 {
+            state[t.chain_dof(j, 0)] += 1e-6 * (j as f64).sin();
+        }
+        let chain_before = t.support_displacements(&state);
         let mut sh = WindowShift::new(&t, 10);
         sh.apply(&t, &mut state);
         for (i, w) in w_ref.iter().enumerate() {
@@ -188,6 +220,17 @@ mod tests {
                 "{x_new}: {w_new} vs {w}"
             );
         }
-        assert_eq!(state[n + 2], chain_before);
+        // The support masses move by exactly 10 supports (1e-12: rounding of the S × S sums);
+        // the 10 new ones ahead are at rest.
+        let chain_after = t.support_displacements(&state);
+        let scale = chain_before.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for s in 0..40 {
+            let expect = if s < 30 { chain_before[s + 10] } else { 0.0 };
+            assert!(
+                (chain_after[s] - expect).abs() < 1e-12 * scale,
+                "support {s}: {} vs {expect}",
+                chain_after[s]
+            );
+        }
     }
 }

@@ -45,8 +45,14 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// 8 = the lateral rail's fastener and roll-pad forces are applied on the folded sine
 /// coefficients, where the orthogonal support table makes them diagonal
 /// (`SupportGrid::gram`), instead of by transforms to the supports and back: an exact identity,
-/// so results move at rounding level only.
-pub const MODEL_REVISION: u32 = 8;
+/// so results move at rounding level only; 9 = speed work, exact or at rounding level: the
+/// vertical rail's support masses (slab, sleeper, ballast) in sine coordinates, where every pad
+/// and chain law is diagonal (no transforms to the supports), the creep dampers' tangent
+/// analytic (was a finite difference) and the creep resultant by √(Fx² + Fy²), the contact
+/// ellipse's N^(1/3) from the Hertz law's √(δ/G), sixteen-lane dot products, the bearing's
+/// per-roller passes branch-free with four-lane force sums, and the roller Newton's warm
+/// start scaled to the new approach (one iteration fewer).
+pub const MODEL_REVISION: u32 = 9;
 
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {
