@@ -6,7 +6,8 @@
 //! do the same IEEE operations in the same order: multiplies and adds stay separate (Rust never
 //! contracts them into fused multiply-adds, and FMA is not enabled), and the reductions keep
 //! their accumulator layout. So every path gives the same bits, which the tests check
-//! (`avx_and_portable_*` tests) and the cache key relies on (it does not name the CPU path).
+//! (`avx_and_portable_paths_of_the_coupled_model_agree_to_the_bit`, the roller contact law's
+//! lanes) and the cache key relies on (it does not name the CPU path).
 
 /// The body of a function with an AVX copy: `avx_dispatch!(unsafe_avx_call, portable_call)`
 /// returns the AVX copy's result where the CPU has AVX, else evaluates the portable call. The

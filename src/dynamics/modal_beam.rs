@@ -207,8 +207,8 @@ mod tests {
     }
 }
 
-/// Equally spaced point supports on a simply supported modal beam, with the modal ↔ support
-/// transforms done on folded coefficients (the hot path of every track force evaluation).
+/// Equally spaced point supports on a simply supported modal beam: the folded coefficients on
+/// which the track's support laws act (the hot path of every track force evaluation).
 ///
 /// The window's S supports sit at x_s = (s + ½) L/S, so every mode shape there is
 /// φ_k(x_s) = sin(k θ_s), θ_s = π(s + ½)/S, and with k = 2S m + r (0 ≤ r < 2S):
@@ -220,86 +220,20 @@ mod tests {
 /// (2S θ_s = (2s + 1)π). Hence the support displacements of any number N of modes depend on S
 /// folded coefficients only, q̃_j = Σ_{k → j} ±q_k (j = 1..S), w_s = Σ_j sin(j θ_s) q̃_j, and the
 /// modal forces of support forces f_s are F_k = ±F̃_j, F̃_j = Σ_s sin(j θ_s) f_s (zero for the
-/// modes with a node at every support). This is an exact identity: the same numbers as summing
-/// over all N modes and all supports, in a different order of summation, with S × S instead of
-/// S × N products per transform. A second exact symmetry halves that again:
-/// sin(j θ_{S−1−s}) = (−1)^(j+1) sin(j θ_s), so the even and odd j give the supports s and
-/// S − 1 − s together.
+/// modes with a node at every support): an exact identity. The sine table is orthogonal
+/// ([`SupportGrid::gram`]), so laws that are the same at every support act on each folded
+/// coefficient alone, and the track needs no transform to the supports and back (model
+/// revisions 8 and 9; before, register-blocked S × S transforms did).
 #[derive(Debug, Clone)]
 pub struct SupportGrid {
     supports: usize,
-    /// Supports computed directly: s = 0..half (their mirrors S − 1 − s follow).
-    half: usize,
-    /// Number of odd j (1, 3, …) among j = 1..S; the folded coefficients are stored with the
-    /// odd j first, then the even j ("permuted order").
-    n_odd: usize,
-    /// Supports per column of `cols`: `half` rounded up to a multiple of [`LANES`] (the padding
-    /// rows are zero and their results are dropped).
-    half_pad: usize,
-    /// Column-major table, `cols[p * half_pad + s] = sin(j_p θ_s)`, p in permuted order.
-    cols: Vec<f64>,
-    /// The same table by blocks of [`LANES`] folded coefficients, per parity (odd j, then even
-    /// j), each parity padded with zeros to whole blocks and interleaved by support:
-    /// `blocks[q][(s * nb_q + b) * LANES + i] = sin(j_{p(b, i)} θ_s)` for the nb_q blocks of
-    /// parity q (so that several blocks' sums read one row per support).
-    blocks: [Vec<f64>; 2],
-    /// Per parity, the permuted position of each block's first lane, and how many of its lanes
-    /// are real.
-    block_start: [Vec<(usize, usize)>; 2],
 }
 
 impl SupportGrid {
     /// Supports at (s + ½) L/S, s = 0..S.
     pub fn new(supports: usize) -> Self {
         assert!(supports > 0);
-        let s_n = supports;
-        let half = s_n.div_ceil(2);
-        let n_odd = s_n.div_ceil(2);
-        let half_pad = half.next_multiple_of(LANES);
-        let table = |p: usize, s: usize| {
-            let j = Self::j_of(p, n_odd);
-            let theta = PI * (s as f64 + 0.5) / s_n as f64;
-            (j as f64 * theta).sin()
-        };
-        let mut cols = vec![0.0; s_n * half_pad];
-        for p in 0..s_n {
-            for s in 0..half {
-                cols[p * half_pad + s] = table(p, s);
-            }
-        }
-        let mut blocks = [Vec::new(), Vec::new()];
-        let mut block_start = [Vec::new(), Vec::new()];
-        for (q, (first, end)) in [(0, n_odd), (n_odd, s_n)].into_iter().enumerate() {
-            block_start[q] = (first..end)
-                .step_by(LANES)
-                .map(|p0| (p0, (end - p0).min(LANES)))
-                .collect();
-            for s in 0..half {
-                for &(p0, lanes) in &block_start[q] {
-                    for i in 0..LANES {
-                        blocks[q].push(if i < lanes { table(p0 + i, s) } else { 0.0 });
-                    }
-                }
-            }
-        }
-        SupportGrid {
-            supports,
-            half,
-            n_odd,
-            half_pad,
-            cols,
-            blocks,
-            block_start,
-        }
-    }
-
-    /// j (1..S) of permuted position p.
-    fn j_of(p: usize, n_odd: usize) -> usize {
-        if p < n_odd {
-            2 * p + 1
-        } else {
-            2 * (p - n_odd) + 2
-        }
+        SupportGrid { supports }
     }
 
     pub fn supports(&self) -> usize {
@@ -395,321 +329,6 @@ impl SupportGrid {
             positive = !positive;
         }
     }
-
-    /// Natural-order vectors ([`SupportGrid::fold_natural`]) in the permuted, interleaved
-    /// layout of [`SupportGrid::to_supports`]: `out[p][r] = nat[r][j_p − 1]`, odd j first.
-    #[inline(always)]
-    pub fn permute<const R: usize>(&self, nat: [&[f64]; R], out: &mut [[f64; R]]) {
-        let (odd, even) = out[..self.supports].split_at_mut(self.n_odd);
-        for (p, o) in odd.iter_mut().enumerate() {
-            for r in 0..R {
-                o[r] = nat[r][2 * p];
-            }
-        }
-        for (p, o) in even.iter_mut().enumerate() {
-            for r in 0..R {
-                o[r] = nat[r][2 * p + 1];
-            }
-        }
-    }
-
-    /// The inverse of [`SupportGrid::permute`] for one vector: permuted `ft` (as
-    /// [`SupportGrid::from_supports`] writes it) into natural order.
-    #[inline(always)]
-    pub fn unpermute(&self, ft: &[f64], nat: &mut [f64]) {
-        let (odd, even) = ft[..self.supports].split_at(self.n_odd);
-        for (p, &v) in odd.iter().enumerate() {
-            nat[2 * p] = v;
-        }
-        for (p, &v) in even.iter().enumerate() {
-            nat[2 * p + 1] = v;
-        }
-    }
-
-    /// Support values of R folded vectors at once: `w[r][s] = Σ_j sin(j θ_s) q̃[j][r]`, with
-    /// the folded vectors interleaved as [`SupportGrid::permute`] writes them (`q` has length S,
-    /// `w[r]` length S).
-    ///
-    /// Register-blocked: [`LANES`] supports × R vectors of accumulators live in registers while
-    /// the loop runs over the folded coefficients. Each accumulator still sums its terms in
-    /// the order p = 0, 1, …, so the result is bit-identical to the plain double loop.
-    #[inline]
-    pub fn to_supports<const R: usize>(&self, q: &[[f64; R]], w: [&mut [f64]; R]) {
-        crate::cpu::avx_dispatch!(
-            self.to_supports_avx(q, w),
-            self.to_supports_with::<Portable, R, 2>(q, w)
-        )
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    unsafe fn to_supports_avx<const R: usize>(&self, q: &[[f64; R]], w: [&mut [f64]; R]) {
-        self.to_supports_with::<Avx, R, 3>(q, w)
-    }
-
-    /// [`SupportGrid::to_supports`] with kernel `K`, `B` blocks of [`LANES`] supports at a time
-    /// (B × R independent accumulators hide the add latency; each still sums over the folded
-    /// coefficients in order, so B does not change a bit).
-    #[inline(always)]
-    fn to_supports_with<K: ColumnKernel, const R: usize, const B: usize>(
-        &self,
-        q: &[[f64; R]],
-        w: [&mut [f64]; R],
-    ) {
-        let (sn, h, hp, no) = (self.supports, self.half, self.half_pad, self.n_odd);
-        let (q_odd, q_even) = q[..sn].split_at(no);
-        let (c_odd, c_even) = self.cols.split_at(no * hp);
-        let mut s0 = 0;
-        while s0 + B * LANES <= hp {
-            let offsets = std::array::from_fn(|b| s0 + b * LANES);
-            let odd = K::column_sums::<R, B>(c_odd, hp, offsets, q_odd);
-            let even = K::column_sums::<R, B>(c_even, hp, offsets, q_even);
-            for r in 0..R {
-                Self::store_mirrored(sn, h, s0, &odd[r], &even[r], &mut *w[r]);
-            }
-            s0 += B * LANES;
-        }
-        while s0 < h {
-            let odd = K::column_sums::<R, 1>(c_odd, hp, [s0], q_odd);
-            let even = K::column_sums::<R, 1>(c_even, hp, [s0], q_even);
-            for r in 0..R {
-                Self::store_mirrored(sn, h, s0, &odd[r], &even[r], &mut *w[r]);
-            }
-            s0 += LANES;
-        }
-    }
-
-    /// Support values from the odd-j and even-j sums of the supports s0.. (below `h`): odd j
-    /// give sin(j θ_{S−1−s}) = +sin(j θ_s), even j −sin(j θ_s).
-    #[inline(always)]
-    fn store_mirrored(
-        sn: usize,
-        h: usize,
-        s0: usize,
-        odd: &[[f64; LANES]],
-        even: &[[f64; LANES]],
-        w: &mut [f64],
-    ) {
-        for (b, (o, e)) in odd.iter().zip(even).enumerate() {
-            for i in 0..LANES {
-                let s = s0 + b * LANES + i;
-                if s >= h {
-                    return;
-                }
-                w[s] = o[i] + e[i];
-                let mirror = sn - 1 - s;
-                if mirror != s {
-                    w[mirror] = o[i] - e[i];
-                }
-            }
-        }
-    }
-
-    /// Folded modal forces (permuted order, length S) of R sets of support forces at once:
-    /// `out[r][j] = Σ_s sin(j θ_s) f[r][s]`.
-    ///
-    /// Register-blocked over [`LANES`] folded coefficients × R; each accumulator sums over
-    /// s = 0, 1, … in order, bit-identical to the plain loop.
-    #[inline]
-    pub fn from_supports<const R: usize>(&self, f: [&[f64]; R], out: [&mut [f64]; R]) {
-        crate::cpu::avx_dispatch!(
-            self.folded_from_supports_avx(f, out),
-            self.folded_from_supports_with::<Portable, R, 2>(f, out)
-        )
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    unsafe fn folded_from_supports_avx<const R: usize>(
-        &self,
-        f: [&[f64]; R],
-        out: [&mut [f64]; R],
-    ) {
-        self.folded_from_supports_with::<Avx, R, 3>(f, out)
-    }
-
-    /// [`SupportGrid::from_supports`] with kernel `K`, `B` blocks of [`LANES`] folded
-    /// coefficients at a time (as in [`SupportGrid::to_supports_with`]: every sum still runs
-    /// over the supports in order).
-    #[inline(always)]
-    fn folded_from_supports_with<K: ColumnKernel, const R: usize, const B: usize>(
-        &self,
-        f: [&[f64]; R],
-        out: [&mut [f64]; R],
-    ) {
-        let (sn, h) = (self.supports, self.half);
-        // The mirrored supports' sums (odd j) and differences (even j).
-        let mirrored = |r: usize, s: usize| {
-            let mirror = sn - 1 - s;
-            if mirror != s {
-                (f[r][s] + f[r][mirror], f[r][s] - f[r][mirror])
-            } else {
-                (f[r][s], f[r][s])
-            }
-        };
-        if h > MIRROR_CHUNK {
-            // Windows beyond 2 × MIRROR_CHUNK supports: the plain loop (same sums, same order).
-            for (r, or) in out.into_iter().enumerate() {
-                or[..sn].fill(0.0);
-                for s in 0..h {
-                    let (plus, minus) = mirrored(r, s);
-                    for (q, v) in [plus, minus].into_iter().enumerate() {
-                        let nb = self.block_start[q].len();
-                        for (b, &(p0, lanes)) in self.block_start[q].iter().enumerate() {
-                            let t = &self.blocks[q][(s * nb + b) * LANES..];
-                            for i in 0..lanes {
-                                or[p0 + i] += t[i] * v;
-                            }
-                        }
-                    }
-                }
-            }
-            return;
-        }
-        let mut plus = [[0.0f64; R]; MIRROR_CHUNK];
-        let mut minus = [[0.0f64; R]; MIRROR_CHUNK];
-        for s in 0..h {
-            for r in 0..R {
-                (plus[s][r], minus[s][r]) = mirrored(r, s);
-            }
-        }
-        let mut out = out;
-        for (q, pm) in [&plus[..h], &minus[..h]].into_iter().enumerate() {
-            let starts = &self.block_start[q];
-            let stride = starts.len() * LANES;
-            let table = &self.blocks[q];
-            let mut put = |b0: usize, acc: &[[f64; LANES]], r: usize| {
-                for (b, a) in acc.iter().enumerate() {
-                    let (p0, lanes) = starts[b0 + b];
-                    out[r][p0..p0 + lanes].copy_from_slice(&a[..lanes]);
-                }
-            };
-            let mut b0 = 0;
-            while b0 + B <= starts.len() {
-                let offsets = std::array::from_fn(|b| (b0 + b) * LANES);
-                let acc = K::column_sums::<R, B>(table, stride, offsets, pm);
-                for (r, a) in acc.iter().enumerate() {
-                    put(b0, a, r);
-                }
-                b0 += B;
-            }
-            while b0 < starts.len() {
-                let acc = K::column_sums::<R, 1>(table, stride, [b0 * LANES], pm);
-                for (r, a) in acc.iter().enumerate() {
-                    put(b0, a, r);
-                }
-                b0 += 1;
-            }
-        }
-    }
-}
-
-/// Accumulators per row of the register-blocked support transforms (two SSE2 registers, one
-/// AVX register): with R ≤ 4 vectors the R × LANES accumulators fit the 16 vector registers.
-const LANES: usize = 4;
-
-/// Supports whose mirrored sums [`SupportGrid::from_supports`] keeps on the stack (windows of
-/// up to 2 × 64 supports take the register-blocked path).
-const MIRROR_CHUNK: usize = 64;
-
-/// The inner kernel of the support transforms on one instruction set:
-/// `acc[r][b][i] = Σ_p table[p * stride + offsets[b] + i] · x[p][r]`, p in order, for B blocks
-/// of [`LANES`] rows of a column-major table. The accumulators are returned by value so that
-/// they stay in registers (an accumulator array behind a reference is kept in memory), and `x`
-/// is interleaved so that the loop body has no bounds check between the multiply-adds. Each
-/// lane is an IEEE multiply then add (no fused multiply-add), so every kernel gives the same
-/// bits as the scalar loop on every target.
-trait ColumnKernel {
-    fn column_sums<const R: usize, const B: usize>(
-        table: &[f64],
-        stride: usize,
-        offsets: [usize; B],
-        x: &[[f64; R]],
-    ) -> [[[f64; LANES]; B]; R];
-}
-
-/// Any target: `wide`'s portable vectors (SSE2 on baseline x86-64).
-struct Portable;
-
-impl ColumnKernel for Portable {
-    #[inline(always)]
-    fn column_sums<const R: usize, const B: usize>(
-        table: &[f64],
-        stride: usize,
-        offsets: [usize; B],
-        x: &[[f64; R]],
-    ) -> [[[f64; LANES]; B]; R] {
-        // Explicit vectors: the compiler does not pair the scalar multiply-adds by itself.
-        let mut acc = [[f64x4::ZERO; B]; R];
-        for (column, c) in table.chunks_exact(stride).zip(x) {
-            let cols = offsets.map(|o| {
-                let col: [f64; LANES] = column[o..o + LANES].try_into().expect("LANES rows");
-                f64x4::from(col)
-            });
-            for r in 0..R {
-                let cr = f64x4::splat(c[r]);
-                for b in 0..B {
-                    acc[r][b] += cols[b] * cr;
-                }
-            }
-        }
-        acc.map(|a| a.map(|v| v.to_array()))
-    }
-}
-
-/// x86-64 with AVX, chosen at run time ([`crate::cpu::avx_available`]): the same multiplies and adds in
-/// the same order on 4-wide registers, so the same bits as [`Portable`]. The build stays
-/// baseline x86-64: no CPU requirement for users.
-#[cfg(target_arch = "x86_64")]
-struct Avx;
-
-#[cfg(target_arch = "x86_64")]
-impl ColumnKernel for Avx {
-    #[inline(always)]
-    fn column_sums<const R: usize, const B: usize>(
-        table: &[f64],
-        stride: usize,
-        offsets: [usize; B],
-        x: &[[f64; R]],
-    ) -> [[[f64; LANES]; B]; R] {
-        use std::arch::x86_64::{
-            _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd,
-            _mm256_storeu_pd,
-        };
-        assert!(offsets.iter().all(|&o| o + LANES <= stride));
-        let columns = (table.len() / stride).min(x.len());
-        // SAFETY: only reached from functions compiled with AVX enabled, which are only called
-        // after the run-time check; every load is of LANES f64 inside column p < `columns` of
-        // `stride` values (offsets asserted above), and x[p] is in bounds for p < `columns`.
-        unsafe {
-            // Plain loops and raw pointers, no closures: an intrinsic inlines only into code
-            // compiled with AVX (a closure is not), and the slice checks kept the columns on
-            // the stack.
-            let mut acc = [[_mm256_setzero_pd(); B]; R];
-            let t = table.as_ptr();
-            for p in 0..columns {
-                let col = t.add(p * stride);
-                let c = x.get_unchecked(p);
-                let mut cols = [_mm256_setzero_pd(); B];
-                for b in 0..B {
-                    cols[b] = _mm256_loadu_pd(col.add(offsets[b]));
-                }
-                for r in 0..R {
-                    let cr = _mm256_set1_pd(c[r]);
-                    for b in 0..B {
-                        acc[r][b] = _mm256_add_pd(acc[r][b], _mm256_mul_pd(cols[b], cr));
-                    }
-                }
-            }
-            let mut out = [[[0.0; LANES]; B]; R];
-            for r in 0..R {
-                for b in 0..B {
-                    _mm256_storeu_pd(out[r][b].as_mut_ptr(), acc[r][b]);
-                }
-            }
-            out
-        }
-    }
 }
 
 thread_local! {
@@ -731,51 +350,6 @@ pub fn with_scratch<T>(len: usize, f: impl FnOnce(&mut [f64]) -> T) -> T {
 #[cfg(test)]
 mod grid_tests {
     use super::*;
-
-    /// The run-time AVX path of the support transforms gives the portable path's bits (the
-    /// results must not depend on the CPU: the cache key does not name it). Skipped, with a
-    /// note, on a CPU without AVX.
-    #[test]
-    fn avx_and_portable_support_transforms_agree_to_the_bit() {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if !crate::cpu::avx_available() {
-                eprintln!("no AVX on this CPU: only the portable path exists here");
-                return;
-            }
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            for supports in [1usize, 7, 40, 41, 44, 131] {
-                let g = SupportGrid::new(supports);
-                let q: Vec<[f64; 2]> = (0..supports)
-                    .map(|p| [(p as f64 * 0.77).sin() * 1e-4, (p as f64 * 0.31).cos()])
-                    .collect();
-                let (mut a0, mut a1) = (vec![0.0; supports], vec![0.0; supports]);
-                let (mut b0, mut b1) = (vec![0.0; supports], vec![0.0; supports]);
-                g.to_supports_with::<Portable, 2, 2>(&q, [&mut a0, &mut a1]);
-                // SAFETY: AVX checked above.
-                unsafe { g.to_supports_avx::<2>(&q, [&mut b0, &mut b1]) };
-                assert_eq!(
-                    (bits(&a0), bits(&a1)),
-                    (bits(&b0), bits(&b1)),
-                    "S={supports}"
-                );
-                let f0: Vec<f64> = (0..supports)
-                    .map(|s| (s as f64 * 0.7).sin() * 1e3)
-                    .collect();
-                let f1: Vec<f64> = (0..supports)
-                    .map(|s| (s as f64 * 1.9).cos() * 1e2)
-                    .collect();
-                g.folded_from_supports_with::<Portable, 2, 2>([&f0, &f1], [&mut a0, &mut a1]);
-                // SAFETY: AVX checked above.
-                unsafe { g.folded_from_supports_avx::<2>([&f0, &f1], [&mut b0, &mut b1]) };
-                assert_eq!(
-                    (bits(&a0), bits(&a1)),
-                    (bits(&b0), bits(&b1)),
-                    "S={supports}"
-                );
-            }
-        }
-    }
 
     /// Direct sums over every mode and support against the folded transforms, for odd and even
     /// support counts and mode counts beyond 2S (several folds, nodes at every support).
@@ -799,17 +373,31 @@ mod grid_tests {
             let fs: Vec<f64> = (0..supports)
                 .map(|s| (s as f64 * 0.7).sin() * 1e3)
                 .collect();
-            let mut w = vec![0.0; supports];
+            // The folded coefficients through the S × S sine table, w_s = Σ_j sin(jθ_s) q̃_j
+            // and F̃_j = Σ_s sin(jθ_s) f_s, against the sums over all N modes.
+            let sine =
+                |j: usize, s: usize| (j as f64 * PI * (s as f64 + 0.5) / supports as f64).sin();
             let mut nat = vec![0.0; supports];
-            let mut qt = vec![[0.0]; supports];
             g.fold_natural(&q, &mut nat);
-            g.permute([&nat], &mut qt);
-            g.to_supports(&qt, [&mut w]);
-            let mut ft = vec![0.0; supports];
-            g.from_supports([&fs], [&mut ft]);
-            g.unpermute(&ft, &mut nat);
+            let w: Vec<f64> = (0..supports)
+                .map(|s| (1..=supports).map(|j| sine(j, s) * nat[j - 1]).sum())
+                .collect();
+            let ft: Vec<f64> = (1..=supports)
+                .map(|j| (0..supports).map(|s| sine(j, s) * fs[s]).sum())
+                .collect();
             let mut modal = vec![0.0; modes];
-            g.unfold_natural_sub(&nat, &mut modal);
+            g.unfold_natural_sub(&ft, &mut modal);
+            // The table's orthogonality, which the track's per-coefficient laws rest on.
+            for j in 1..=supports {
+                for jp in 1..=supports {
+                    let sum: f64 = (0..supports).map(|s| sine(j, s) * sine(jp, s)).sum();
+                    let expect = if j == jp { g.gram(j) } else { 0.0 };
+                    assert!(
+                        (sum - expect).abs() < 1e-12 * supports as f64,
+                        "S={supports} j={j} j'={jp}: {sum}"
+                    );
+                }
+            }
             let mut phi = vec![0.0; modes];
             let mut direct_modal = vec![0.0; modes];
             for s in 0..supports {
