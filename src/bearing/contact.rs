@@ -1034,32 +1034,41 @@ impl BearingModel {
             // reduced pairwise: the same bits on every CPU path). Per roller, with
             // g = (sin φ cos α, cos φ cos α, ±sin α): the force −Q_e g + F_rad e_r and the moment
             // conjugate to the tilt, (F_rad a_k − Q_e lever) e_r.
-            let mut acc = [[0.0f64; 4]; 5];
-            let mut add = |l: usize, cphi: f64, sphi: f64, f_rad: f64, qe: f64| {
-                let radial = f_rad - qe * self.cos_e;
-                let arm = f_rad * a_k - qe * lever;
-                acc[0][l] += radial * sphi;
-                acc[1][l] += radial * cphi;
-                acc[2][l] += qe;
-                acc[3][l] += arm * sphi;
-                acc[4][l] += arm * cphi;
-            };
-            let chunks = z / 4;
-            for c in 0..chunks {
+            let (cos_e, chunks) = (self.cos_e, z / 4 * 4);
+            let [mut fs, mut fc, mut qs, mut ms, mut mc] = [[0.0f64; 4]; 5];
+            let lanes = cphi_s[..chunks]
+                .chunks_exact(4)
+                .zip(sphi_s[..chunks].chunks_exact(4))
+                .zip(f_rad_s[..chunks].chunks_exact(4))
+                .zip(qe_s[..chunks].chunks_exact(4));
+            for (((c, s), fr), q) in lanes {
                 for l in 0..4 {
-                    let j = 4 * c + l;
-                    add(l, cphi_s[j], sphi_s[j], f_rad_s[j], qe_s[j]);
+                    let radial = fr[l] - q[l] * cos_e;
+                    let arm = fr[l] * a_k - q[l] * lever;
+                    fs[l] += radial * s[l];
+                    fc[l] += radial * c[l];
+                    qs[l] += q[l];
+                    ms[l] += arm * s[l];
+                    mc[l] += arm * c[l];
                 }
             }
-            for j in 4 * chunks..z {
-                add(j - 4 * chunks, cphi_s[j], sphi_s[j], f_rad_s[j], qe_s[j]);
+            for l in 0..z - chunks {
+                let j = chunks + l;
+                let (c, s, fr, q) = (cphi_s[j], sphi_s[j], f_rad_s[j], qe_s[j]);
+                let radial = fr - q * cos_e;
+                let arm = fr * a_k - q * lever;
+                fs[l] += radial * s;
+                fc[l] += radial * c;
+                qs[l] += q;
+                ms[l] += arm * s;
+                mc[l] += arm * c;
             }
             let sum = |a: [f64; 4]| (a[0] + a[1]) + (a[2] + a[3]);
-            f[0] += sum(acc[0]);
-            f[1] += sum(acc[1]);
-            f[2] -= s_ax * self.sin_e * sum(acc[2]);
-            m[0] += sum(acc[3]);
-            m[1] += sum(acc[4]);
+            f[0] += sum(fs);
+            f[1] += sum(fc);
+            f[2] -= s_ax * self.sin_e * sum(qs);
+            m[0] += sum(ms);
+            m[1] += sum(mc);
             let base_angle = &self.base_angle[row][..z];
             for (a, &b) in angles.iter_mut().zip(base_angle) {
                 *a = cage_angle[row] + b;
