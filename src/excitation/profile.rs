@@ -204,7 +204,11 @@ impl RailIrregularity {
         let mut u = (s_m - self.s0_m) * self.inv_dx;
         let (j, t) = if self.periodic {
             let nf = self.n as f64;
-            u = u.rem_euclid(nf);
+            // Inside the first period already (the usual case), rem_euclid is the identity:
+            // skip its libm fmod.
+            if !(0.0..nf).contains(&u) {
+                u = u.rem_euclid(nf);
+            }
             let j = (u as usize).min(self.n - 1);
             (j, u - j as f64)
         } else if u <= 0.0 {
