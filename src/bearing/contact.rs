@@ -1087,6 +1087,16 @@ mod tests {
     use super::*;
     use crate::config::{self, BearingSpec};
 
+    /// Deterministic uniform numbers in [0, 1) (xorshift64).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     fn law() -> RollerContactLaw {
         let spec = config::load::<BearingSpec>("bearing", "tbu-130x240x160")
             .unwrap()
@@ -1102,13 +1112,7 @@ mod tests {
     #[test]
     fn four_lane_contact_law_equals_the_scalar_one_to_the_bit() {
         let law = law();
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(0x9e37_79b9_7f4a_7c15u64);
         // The portable four lanes, and the AVX copy where the CPU has AVX.
         let mut paths = vec![false];
         #[cfg(target_arch = "x86_64")]
@@ -1184,13 +1188,7 @@ mod tests {
     #[test]
     fn scaled_warm_start_saves_an_iteration() {
         let law = law();
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(0x2545_f491_4f6c_dd1du64);
         for rel in [1e-4, 1e-3, 1e-2] {
             let (mut raw_iterations, mut scaled_iterations, mut cases) = (0, 0, 0);
             for _ in 0..2000 {

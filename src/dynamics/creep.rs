@@ -545,25 +545,10 @@ pub fn she_factor(beta: f64) -> f64 {
 /// μN, the factor ε(β) scales Fx, Fy and (as is common) the spin moment. Zero load gives zero
 /// forces; a negative load or μ ≤ 0 is an input error.
 pub fn she_saturate(linear: &CreepForces, mu: f64, load: f64) -> Result<CreepForces> {
-    if !(mu.is_finite() && mu > 0.0) {
-        return Err(
-            InputError::new("friction coefficient μ must be finite and > 0")
-                .value(mu)
-                .into(),
-        );
-    }
-    if !load.is_finite() || load < 0.0 {
-        return Err(InputError::new("normal load must be finite and ≥ 0 N")
-            .value(load)
-            .into());
-    }
-    if load == 0.0 {
-        return Ok(CreepForces::default());
-    }
     Ok(she_saturate_tangent(linear, mu, load, &CreepForces::default())?.0)
 }
 
-/// Derivative of ε(β) β's factor: dε/dβ = −1/3 + 2β/27 for β ≤ 3, −1/β² beyond.
+/// dε/dβ of [`she_factor`]: −1/3 + 2β/27 for β ≤ 3, −1/β² beyond (continuous at 3: −1/9).
 #[inline]
 fn she_factor_slope(beta: f64) -> f64 {
     if beta <= 3.0 {
