@@ -1034,28 +1034,10 @@ impl BearingModel {
             // reduced pairwise: the same bits on every CPU path). Per roller, with
             // g = (sin φ cos α, cos φ cos α, ±sin α): the force −Q_e g + F_rad e_r and the moment
             // conjugate to the tilt, (F_rad a_k − Q_e lever) e_r.
-            let (cos_e, chunks) = (self.cos_e, z / 4 * 4);
             let [mut fs, mut fc, mut qs, mut ms, mut mc] = [[0.0f64; 4]; 5];
-            let lanes = cphi_s[..chunks]
-                .chunks_exact(4)
-                .zip(sphi_s[..chunks].chunks_exact(4))
-                .zip(f_rad_s[..chunks].chunks_exact(4))
-                .zip(qe_s[..chunks].chunks_exact(4));
-            for (((c, s), fr), q) in lanes {
-                for l in 0..4 {
-                    let radial = fr[l] - q[l] * cos_e;
-                    let arm = fr[l] * a_k - q[l] * lever;
-                    fs[l] += radial * s[l];
-                    fc[l] += radial * c[l];
-                    qs[l] += q[l];
-                    ms[l] += arm * s[l];
-                    mc[l] += arm * c[l];
-                }
-            }
-            for l in 0..z - chunks {
-                let j = chunks + l;
-                let (c, s, fr, q) = (cphi_s[j], sphi_s[j], f_rad_s[j], qe_s[j]);
-                let radial = fr - q * cos_e;
+            for j in 0..z {
+                let (c, s, fr, q, l) = (cphi_s[j], sphi_s[j], f_rad_s[j], qe_s[j], j % 4);
+                let radial = fr - q * self.cos_e;
                 let arm = fr * a_k - q * lever;
                 fs[l] += radial * s;
                 fc[l] += radial * c;

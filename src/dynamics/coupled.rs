@@ -49,33 +49,21 @@ pub trait TangentialContact: Send + Sync {
     /// velocity step of 1e-7 V (a creepage step of 1e-7: inside the linear range of every
     /// saturation law, ~0.7 N of force against rounding of ~1e-11 N).
     fn lateral_damping(&self, w: &WheelContactState, f: [f64; 2]) -> f64 {
-        let (du, w2) = lateral_damping_probe(w);
-        lateral_damping_of(du, f, self.forces(&w2))
+        let du = 1e-7 * w.speed.max(1.0);
+        let mut w2 = *w;
+        w2.lateral_velocity += du;
+        let c = -(self.forces(&w2)[1] - f[1]) / du;
+        if c.is_finite() {
+            c.max(0.0)
+        } else {
+            0.0
+        }
     }
     /// [`Self::forces`] and [`Self::lateral_damping`] at `w` together (a model may share the
     /// work of the two evaluations; the numbers must be those of the two calls).
     fn forces_and_lateral_damping(&self, w: &WheelContactState) -> ([f64; 2], f64) {
         let f = self.forces(w);
         (f, self.lateral_damping(w, f))
-    }
-}
-
-/// The velocity step and the probed state of the default [`TangentialContact::lateral_damping`].
-fn lateral_damping_probe(w: &WheelContactState) -> (f64, WheelContactState) {
-    let du = 1e-7 * w.speed.max(1.0);
-    let mut w2 = *w;
-    w2.lateral_velocity += du;
-    (du, w2)
-}
-
-/// The default [`TangentialContact::lateral_damping`] from the forces at the state (`f`) and
-/// at the probe (`f2`).
-fn lateral_damping_of(du: f64, f: [f64; 2], f2: [f64; 2]) -> f64 {
-    let c = -(f2[1] - f[1]) / du;
-    if c.is_finite() {
-        c.max(0.0)
-    } else {
-        0.0
     }
 }
 

@@ -890,25 +890,18 @@ impl WheelRailContactModel {
         creep: &Creepages,
         lateral_shift: f64,
     ) -> Result<WheelForces> {
-        self.wheel_forces_with(side, load, creep, lateral_shift, &self.coefficients(load))
-    }
-
-    /// [`Self::wheel_forces`] with the Kalker coefficients of `load` given (computed once for
-    /// several creepages at one load).
-    pub fn wheel_forces_with(
-        &self,
-        side: Side,
-        load: f64,
-        creep: &Creepages,
-        lateral_shift: f64,
-        coefficients: &CreepCoefficients,
-    ) -> Result<WheelForces> {
         Ok(self
-            .wheel_forces_and_lateral_tangent(side, load, creep, lateral_shift, coefficients)?
+            .wheel_forces_and_lateral_tangent(
+                side,
+                load,
+                creep,
+                lateral_shift,
+                &self.coefficients(load),
+            )?
             .0)
     }
 
-    /// [`Self::wheel_forces_with`] and ∂F_y/∂ξ_y, the derivative of the saturated lateral creep
+    /// [`Self::wheel_forces`] with the Kalker coefficients of `load` given, and ∂F_y/∂ξ_y, the derivative of the saturated lateral creep
     /// force in the lateral creepage (N; the linear forces change by (0, −f22, f23) per unit
     /// ξ_y; the flange spring does not depend on it).
     pub fn wheel_forces_and_lateral_tangent(

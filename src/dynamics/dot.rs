@@ -77,9 +77,10 @@ pub fn dot2(phi: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
 mod tests {
     use super::*;
 
-    /// Against a compensated (Kahan–Babuška) reference sum: the error of a pairwise-reduced
-    /// sum of n products is below (n/16 + 4) ε Σ|φ a| (Higham §4.2, lanes of n/16 terms and a
-    /// four-level tree); the bound is asserted, and dot2's two sums must be dot1's bits.
+    /// Against a compensated (Kahan–Babuška) reference sum: each term passes through one
+    /// product, at most ⌈n/16⌉ adds in its lane and four levels of the tree, so the error is
+    /// below (⌈n/16⌉ + 5) ε Σ|φ a| (Higham §3.1 and §4.2, to first order); the bound is
+    /// asserted, and dot2's two sums must be dot1's bits.
     #[test]
     fn sixteen_lane_dots_match_a_compensated_sum() {
         fn reference(p: &[f64], a: &[f64]) -> (f64, f64) {
@@ -106,7 +107,7 @@ mod tests {
             assert_eq!(y.to_bits(), dot1(&phi, &b).to_bits(), "n={n}");
             for (got, other) in [(x, &a), (y, &b)] {
                 let (exact, abs) = reference(&phi, other);
-                let bound = (n as f64 / 16.0 + 4.0) * f64::EPSILON * abs;
+                let bound = (n.div_ceil(16) as f64 + 5.0) * f64::EPSILON * abs;
                 assert!((got - exact).abs() <= bound, "n={n}: {got} vs {exact}");
             }
         }

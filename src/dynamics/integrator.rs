@@ -114,9 +114,10 @@ impl ImplicitDamper {
         }
     }
 
-    /// gᵀ M⁻¹ g: the inverse of the effective mass the damper acts on, 1/kg. The block's sum
-    /// runs on four accumulators (as [`Self::dot`]): a single sum of a few hundred terms is one
-    /// chain of dependent adds, and eight of them per step cost 3 % of a coupled-model step.
+    /// gᵀ M⁻¹ g: the inverse of the effective mass the damper acts on, 1/kg: the block's part
+    /// as declared ([`Self::block_inverse_mass`]) or summed on four accumulators (a single sum
+    /// of a few hundred terms is one chain of dependent adds; eight of them per step cost 3 %
+    /// of a coupled-model step).
     #[inline(always)]
     pub fn inverse_mass(&self, inv_m: &[f64]) -> f64 {
         let head: f64 = self.head.iter().map(|&(i, g)| g * g * inv_m[i]).sum();
@@ -482,7 +483,7 @@ impl Zhai {
                 }
             }
         }
-        it.next().is_none() && !dampers.is_empty()
+        it.next().is_none()
     }
 
     /// The dampers' shape and the sorted, merged ranges of the state they touch.

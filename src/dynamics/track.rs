@@ -559,8 +559,19 @@ mod tests {
 
     #[test]
     fn folded_support_forces_equal_the_direct_sums() {
-        for (name, supports) in [("crts2-slab", 41usize), ("ballasted-zhai2004", 44)] {
-            let spec = config::load::<TrackSpec>("track", name).unwrap().value;
+        let rigid = |name: &str| {
+            let mut s = config::load::<TrackSpec>("track", name).unwrap().value;
+            s.foundation = crate::config::track::FoundationSpec::Rigid {};
+            s
+        };
+        // Slab (one chain mass), ballasted (two) and rigid (none): every branch of the laws.
+        for (name, supports, spec) in [
+            ("crts2-slab", 41usize, None),
+            ("ballasted-zhai2004", 44, None),
+            ("rigid", 41, Some(rigid("crts2-slab"))),
+        ] {
+            let spec =
+                spec.unwrap_or_else(|| config::load::<TrackSpec>("track", name).unwrap().value);
             let t = VerticalTrack::new(
                 &spec,
                 &TrackOptions {
