@@ -1034,23 +1034,23 @@ impl BearingModel {
             // reduced pairwise: the same bits on every CPU path). Per roller, with
             // g = (sin φ cos α, cos φ cos α, ±sin α): the force −Q_e g + F_rad e_r and the moment
             // conjugate to the tilt, (F_rad a_k − Q_e lever) e_r.
-            let [mut fs, mut fc, mut qs, mut ms, mut mc] = [[0.0f64; 4]; 5];
-            for j in 0..z {
-                let (c, s, fr, q, l) = (cphi_s[j], sphi_s[j], f_rad_s[j], qe_s[j], j % 4);
-                let radial = fr - q * self.cos_e;
-                let arm = fr * a_k - q * lever;
-                fs[l] += radial * s;
-                fc[l] += radial * c;
-                qs[l] += q;
-                ms[l] += arm * s;
-                mc[l] += arm * c;
-            }
-            let sum = |a: [f64; 4]| (a[0] + a[1]) + (a[2] + a[3]);
-            f[0] += sum(fs);
-            f[1] += sum(fc);
-            f[2] -= s_ax * self.sin_e * sum(qs);
-            m[0] += sum(ms);
-            m[1] += sum(mc);
+            let levers = RowLevers {
+                cos_e: self.cos_e,
+                a_k,
+                lever,
+            };
+            let [fs, fcs, qs, ms, mc] = row_sums::<AVX>(
+                &levers,
+                &cphi_s[..z],
+                &sphi_s[..z],
+                &f_rad_s[..z],
+                &qe_s[..z],
+            );
+            f[0] += fs;
+            f[1] += fcs;
+            f[2] -= s_ax * self.sin_e * qs;
+            m[0] += ms;
+            m[1] += mc;
             let base_angle = &self.base_angle[row][..z];
             for (a, &b) in angles.iter_mut().zip(base_angle) {
                 *a = cage_angle[row] + b;
@@ -1062,6 +1062,78 @@ impl BearingModel {
             out.stiffness = kmat;
         }
     }
+}
+
+/// What pass 4 of [`BearingModel::evaluate_tilted`] needs of a row: cos α_e, the row's axial
+/// position a_k and its tilt lever.
+#[derive(Debug, Clone, Copy)]
+struct RowLevers {
+    cos_e: f64,
+    a_k: f64,
+    lever: f64,
+}
+
+/// Pass 4 of a row: over its rollers, the sums of (F_rad − Q_e cos α) sin φ,
+/// (F_rad − Q_e cos α) cos φ, Q_e, and of the tilt arm (F_rad a_k − Q_e lever) times sin φ and
+/// cos φ, on four lanes (roller j in lane j mod 4), each lane reduced pairwise: the same bits
+/// on every CPU path. The AVX copy runs the four lanes in one register (the compiler kept the
+/// lane loop scalar, with its accumulators in memory: 27 instructions per roller, 16 % of the
+/// bearing); the tail and the portable path run the same operations lane by lane. A function
+/// of slices, so that the compiler knows they do not overlap.
+#[inline(always)]
+fn row_sums<const AVX: bool>(
+    lv: &RowLevers,
+    cphi: &[f64],
+    sphi: &[f64],
+    f_rad: &[f64],
+    outer: &[f64],
+) -> [f64; 5] {
+    let z = cphi.len();
+    let (sphi, f_rad, outer) = (&sphi[..z], &f_rad[..z], &outer[..z]);
+    let mut acc = [[0.0f64; 4]; 5];
+    let mut done = 0;
+    if AVX {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: AVX = true only in the copy of the evaluation compiled with AVX, which runs
+        // after the run-time check (see `crate::cpu`); every load is of four elements at
+        // j + 4 ≤ z.
+        unsafe {
+            use std::arch::x86_64::*;
+            let mut v = [_mm256_setzero_pd(); 5];
+            let (cos_e, a_k, lever) = (
+                _mm256_set1_pd(lv.cos_e),
+                _mm256_set1_pd(lv.a_k),
+                _mm256_set1_pd(lv.lever),
+            );
+            let ld = |x: &[f64], j: usize| _mm256_loadu_pd(x.as_ptr().add(j));
+            while done + 4 <= z {
+                let j = done;
+                let (c, s, fr, q) = (ld(cphi, j), ld(sphi, j), ld(f_rad, j), ld(outer, j));
+                let radial = _mm256_sub_pd(fr, _mm256_mul_pd(q, cos_e));
+                let arm = _mm256_sub_pd(_mm256_mul_pd(fr, a_k), _mm256_mul_pd(q, lever));
+                v[0] = _mm256_add_pd(v[0], _mm256_mul_pd(radial, s));
+                v[1] = _mm256_add_pd(v[1], _mm256_mul_pd(radial, c));
+                v[2] = _mm256_add_pd(v[2], q);
+                v[3] = _mm256_add_pd(v[3], _mm256_mul_pd(arm, s));
+                v[4] = _mm256_add_pd(v[4], _mm256_mul_pd(arm, c));
+                done += 4;
+            }
+            for (a, v) in acc.iter_mut().zip(v) {
+                _mm256_storeu_pd(a.as_mut_ptr(), v);
+            }
+        }
+    }
+    for j in done..z {
+        let (c, s, fr, q, l) = (cphi[j], sphi[j], f_rad[j], outer[j], j % 4);
+        let radial = fr - q * lv.cos_e;
+        let arm = fr * lv.a_k - q * lv.lever;
+        acc[0][l] += radial * s;
+        acc[1][l] += radial * c;
+        acc[2][l] += q;
+        acc[3][l] += arm * s;
+        acc[4][l] += arm * c;
+    }
+    acc.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
 }
 
 #[cfg(test)]
