@@ -994,12 +994,13 @@ impl BearingModel {
                     warm,
                 );
             }
-            // Pass 3: contact damping of the squeezed rollers, their stiffness, and every
+            // Pass 3: contact damping of the rollers loaded between the rings (stiffness > 0:
+            // squeezed ones; the others carry the one-ring loads, stiffness 0), and every
             // roller's outer-raceway load into `qe_s` (reusing the approach's slots).
             if let Some(v) = d_dot.filter(|_| beta > 0.0) {
                 let (rv, rh) = (v.vertical * self.cos_e, v.horizontal * self.cos_e);
                 let (trv, trh) = (lever * tilt_rate.vertical, lever * tilt_rate.horizontal);
-                for j in 0..z {
+                for &j in &squeezed[..n_squeezed] {
                     let r = &mut rollers[j];
                     if r.stiffness > 0.0 {
                         let (c, s) = (cphi_s[j], sphi_s[j]);
