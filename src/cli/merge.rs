@@ -7,10 +7,14 @@
 //! the conditions file), it also writes each route's maintenance plan (`OUT/<route name>-plan/`)
 //! exactly as `axlelife plan` would, and the exit code is 1 when no interval passes.
 
-use crate::route::cache::{Cache, Lookup};
+use super::output_format::OutputFormat;
+use crate::route::cache::Cache;
 use crate::route::condition::ConditionResult;
 use crate::route::execute::ExecutionStats;
-use crate::route::shard::ConditionsFile;
+use crate::route::merge::{MergedRoute, StoreContents};
+use crate::route::shard::{ConditionsFile, PlannedRoute};
+use crate::route::RouteInputs;
+use crate::rules::{Outcome, RuleSet};
 use crate::{route, Error};
 use clap::Args;
 use std::collections::BTreeMap;
@@ -42,103 +46,138 @@ pub struct MergeArgs {
     pub junit: Option<PathBuf>,
 }
 
+/// The arguments resolved: absolute paths, the conditions file read, the rules loaded.
+struct Setup {
+    threads: usize,
+    plan: ConditionsFile,
+    store: PathBuf,
+    out: PathBuf,
+    junit: Option<PathBuf>,
+    rules: Option<RuleSet>,
+    format: OutputFormat,
+}
+
+impl Setup {
+    fn from_args(a: &MergeArgs) -> crate::Result<Self> {
+        let threads = super::run::threads_or_cores(a.threads)?;
+        let plan = ConditionsFile::read(&a.plan)?;
+        let rules_cli = match &a.rules {
+            Some(r) => Some(crate::rules::load(r)?),
+            None => None,
+        };
+        let store = super::run_conditions::absolute(&a.store)?;
+        let out = super::run_conditions::absolute(&a.out)?;
+        crate::report_io::check_output_dir(&out, "--out")?;
+        let junit = a
+            .junit
+            .as_ref()
+            .map(|p| super::run_conditions::absolute(p))
+            .transpose()?;
+        if !store.is_dir() {
+            return Err(Error::Input(vec![crate::error::InputError::new(format!(
+                "--store {}: no such directory",
+                store.display()
+            ))]));
+        }
+        // Route paths in the conditions file are relative to where it was written.
+        super::run_conditions::enter_plan_dir(&plan)?;
+        let rules = match (rules_cli, &plan.rules) {
+            (Some(r), _) => Some(r),
+            (None, Some(r)) => Some(crate::rules::load(r)?),
+            (None, None) => None,
+        };
+        if junit.is_some() && rules.is_none() {
+            return Err(Error::Input(vec![crate::error::InputError::new(
+                "--junit needs rules: give --rules, or write the conditions file with \
+                 `axlelife conditions … --rules FILE`",
+            )
+            .field("--junit")]));
+        }
+        Ok(Setup {
+            threads,
+            plan,
+            store,
+            out,
+            junit,
+            rules,
+            format: a.output.get(),
+        })
+    }
+
+    /// `--format json`: one JSON document at the end; the progress lines go to stderr.
+    fn json(&self) -> bool {
+        self.format == OutputFormat::Json
+    }
+
+    fn say(&self, line: &str) {
+        if self.json() {
+            eprintln!("{line}");
+        } else {
+            println!("{line}");
+        }
+    }
+}
+
 pub fn run(a: MergeArgs) -> crate::Result<u8> {
     let start = Instant::now();
-    let threads = super::run::threads_or_cores(a.threads)?;
-    let plan = ConditionsFile::read(&a.plan)?;
-    let rules_cli = match &a.rules {
-        Some(r) => Some(crate::rules::load(r)?),
-        None => None,
+    let s = Setup::from_args(&a)?;
+    let current = route::merge::load_current_routes(&s.plan)?;
+    for note in &current.text_only_changes {
+        eprintln!("note: {note}");
+    }
+    let cache = Cache::open(&s.store)?;
+    let results = match route::merge::read_store(&cache, &s.plan) {
+        StoreContents::Complete(r) => r,
+        StoreContents::Incomplete(missing) => {
+            print_incomplete(&s, &missing);
+            return Ok(super::EXIT_ERROR);
+        }
     };
-    let store = super::run_conditions::absolute(&a.store)?;
-    let out = super::run_conditions::absolute(&a.out)?;
-    crate::report_io::check_output_dir(&out, "--out")?;
-    let junit = a
-        .junit
-        .as_ref()
-        .map(|p| super::run_conditions::absolute(p))
-        .transpose()?;
-    if !store.is_dir() {
-        return Err(Error::Input(vec![crate::error::InputError::new(format!(
-            "--store {}: no such directory",
-            store.display()
-        ))]));
+    note_stale_temp_files(&s.store);
+    let mut code = super::EXIT_OK;
+    let mut outcomes = Vec::new();
+    let mut routes_json = Vec::new();
+    for (r, inputs) in s.plan.routes.iter().zip(&current.inputs) {
+        let merged = route::merge::merge_route(
+            r,
+            inputs,
+            &results,
+            s.threads,
+            start.elapsed().as_secs_f64(),
+        )?;
+        let (route_code, route_json, outcome) =
+            write_route(&s, r, inputs, merged, &results, start)?;
+        code = code.max(route_code);
+        outcomes.extend(outcome);
+        routes_json.push(route_json);
     }
-    super::run_conditions::enter_plan_dir(&plan)?;
-    let rules = match (rules_cli, &plan.rules) {
-        (Some(r), _) => Some(r),
-        (None, Some(r)) => Some(crate::rules::load(r)?),
-        (None, None) => None,
-    };
-    if junit.is_some() && rules.is_none() {
-        return Err(Error::Input(vec![crate::error::InputError::new(
-            "--junit needs rules: give --rules, or write the conditions file with \
-             `axlelife conditions … --rules FILE`",
-        )
-        .field("--junit")]));
+    if let Some(p) = &s.junit {
+        crate::report_io::write_atomic(p, crate::rules::junit_xml_routes(&outcomes).as_bytes())?;
+        s.say(&format!("wrote {}", p.display()));
     }
-    // Every route as it is now: refuse stale results.
-    let mut inputs = Vec::with_capacity(plan.routes.len());
-    let mut stale = Vec::new();
-    for r in &plan.routes {
-        let i = route::load(&r.route)?;
-        // What the inputs mean decides; a text-only edit (comments, layout) is only noted.
-        let (then, now) = match &r.content_digest {
-            Some(c) => (c.as_str(), i.content_digest.as_str()),
-            None => (r.input_digest.as_str(), i.input_digest.as_str()),
-        };
-        if then != now {
-            stale.push(crate::error::InputError::new(format!(
-                "route {} ({}) changed since `axlelife conditions` (content digest {} then, {} \
-                 now); its stored results may be stale: run `axlelife conditions` and the shards \
-                 again",
-                r.name,
-                r.route,
-                &then[..16.min(then.len())],
-                &now[..16.min(now.len())]
-            )));
-        } else if i.input_digest != r.input_digest {
-            eprintln!(
-                "note: route {} ({}): its files' text changed since `axlelife conditions` \
-                 (comments or layout), their content did not; the report records the new input \
-                 digest",
-                r.name, r.route
-            );
-        }
-        inputs.push(i);
+    if s.json() {
+        super::print_json(&serde_json::json!({ "routes": routes_json, "exit_code": code }))?;
     }
-    if !stale.is_empty() {
-        return Err(Error::Input(stale));
+    Ok(code)
+}
+
+fn print_incomplete(s: &Setup, missing: &[String]) {
+    eprintln!(
+        "error: the store {} is incomplete: {} of {} conditions are missing or corrupt; run \
+         their shards again (`axlelife run-conditions` skips what is there):",
+        s.store.display(),
+        missing.len(),
+        s.plan.conditions.len()
+    );
+    for m in missing {
+        eprintln!("  {m}");
     }
-    // Completeness: every condition decodes from the store.
-    let cache = Cache::open(&store)?;
-    let mut results: BTreeMap<String, ConditionResult> = BTreeMap::new();
-    let mut missing = Vec::new();
-    for c in &plan.conditions {
-        match cache.get(&c.id) {
-            Lookup::Hit(r) => {
-                results.insert(c.id.clone(), *r);
-            }
-            Lookup::Miss => missing.push(format!("{} missing", c.id)),
-            Lookup::Corrupt(why) => missing.push(format!("{} corrupt ({why})", c.id)),
-        }
-    }
-    if !missing.is_empty() {
-        eprintln!(
-            "error: the store {} is incomplete: {} of {} conditions are missing or corrupt; run \
-             their shards again (`axlelife run-conditions` skips what is there):",
-            store.display(),
-            missing.len(),
-            plan.conditions.len()
-        );
-        for m in &missing {
-            eprintln!("  {m}");
-        }
-        return Ok(super::EXIT_ERROR);
-    }
-    // Temporary files of killed writes: never read; deleted once certainly abandoned.
+}
+
+/// Temporary files of killed writes are never read; they are deleted once certainly abandoned.
+fn note_stale_temp_files(store: &std::path::Path) {
     let (removed, kept) =
-        crate::report_io::remove_stale_temp_files(&store, crate::report_io::STALE_TEMP_AGE);
+        crate::report_io::remove_stale_temp_files(store, crate::report_io::STALE_TEMP_AGE);
     if removed + kept > 0 {
         eprintln!(
             "note: {} temporary files of interrupted writes in {}: {removed} older than {} min \
@@ -148,130 +187,98 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
             crate::report_io::STALE_TEMP_AGE.as_secs() / 60
         );
     }
-    let mut code = super::EXIT_OK;
-    let mut outcomes = Vec::new();
-    // `--format json`: one JSON document at the end (per route its summary, the checks as
-    // `check --format json` prints them, the plan's recommendation); the lines go to stderr.
-    let json = a.output.get() == super::output_format::OutputFormat::Json;
-    let mut routes_json = Vec::new();
-    for (r, inputs) in plan.routes.iter().zip(&inputs) {
-        let exp = route::expand::expand(inputs)?;
-        let mut res = Vec::with_capacity(exp.ids.len());
-        for id in &exp.ids {
-            match results.get(id) {
-                Some(x) if r.condition_ids.binary_search(id).is_ok() => res.push(x.clone()),
-                _ => {
-                    return Err(Error::Other(format!(
-                        "route {} now needs condition {id}, which the conditions file does not \
-                         list; run `axlelife conditions` again",
-                        r.name
-                    )))
-                }
-            }
+}
+
+/// Write one route's report folder (and its plan, for an interval sweep), print its line and
+/// verdicts; returns the route's exit code, its JSON summary and its rule outcome.
+fn write_route(
+    s: &Setup,
+    r: &PlannedRoute,
+    inputs: &RouteInputs,
+    merged: MergedRoute,
+    results: &BTreeMap<String, ConditionResult>,
+    start: Instant,
+) -> crate::Result<(u8, serde_json::Value, Option<Outcome>)> {
+    let mut report = merged.report;
+    report.timing.command_line = std::env::args().collect();
+    let dir = s.out.join(&r.name);
+    crate::report::write_all(&report, &dir)?;
+    let worst = report.worst()?;
+    s.say(&format!(
+        "{}: {} conditions merged; worst bearing {}: L10 = {:.3e} km ({:.1} years); wrote {}/report.json",
+        r.name,
+        merged.conditions,
+        worst.id,
+        worst.l10_km,
+        worst.l10_years,
+        dir.display()
+    ));
+    let mut route_json = serde_json::json!({
+        "route": r.name,
+        "conditions": merged.conditions,
+        "worst_bearing": worst.id,
+        "l10_km": worst.l10_km,
+        "l10_years": worst.l10_years,
+        "report": dir.display().to_string(),
+    });
+    let Some(set) = &s.rules else {
+        if r.intervals_km.is_some() {
+            eprintln!(
+                "note: {}: the conditions cover an interval sweep, but a maintenance plan needs \
+                 rules (`--rules`); only the report at the route's own interval was written",
+                r.name
+            );
         }
-        let stats = ExecutionStats {
-            from_cache: res.len(),
-            ..Default::default()
-        };
-        let mut report = route::aggregate::aggregate(
-            inputs,
-            &exp,
-            &res,
-            &stats,
-            threads,
-            start.elapsed().as_secs_f64(),
-        )?;
-        report.timing.command_line = std::env::args().collect();
-        let dir = out.join(&r.name);
-        crate::report::write_all(&report, &dir)?;
-        let worst = report.worst()?;
-        let line = format!(
-            "{}: {} conditions merged; worst bearing {}: L10 = {:.3e} km ({:.1} years); wrote {}/report.json",
-            r.name,
-            exp.conditions.len(),
-            worst.id,
-            worst.l10_km,
-            worst.l10_years,
-            dir.display()
-        );
-        let mut route_json = serde_json::json!({
-            "route": r.name,
-            "conditions": exp.conditions.len(),
-            "worst_bearing": worst.id,
-            "l10_km": worst.l10_km,
-            "l10_years": worst.l10_years,
-            "report": dir.display().to_string(),
+        return Ok((super::EXIT_OK, route_json, None));
+    };
+    let outcome = crate::rules::evaluate(set, &report)?;
+    let rendered = crate::rules::render(&outcome, s.format.into());
+    if s.json() {
+        route_json["verdicts"] = serde_json::from_str(&rendered)
+            .map_err(|e| Error::Other(format!("rule table JSON: {e}")))?;
+    } else {
+        print!("{rendered}");
+    }
+    let mut code = outcome.exit_code();
+    if let Some(iv) = &r.intervals_km {
+        let plan_code = write_sweep_plan(s, r, inputs, iv, set, results, start, &mut route_json)?;
+        code = code.max(plan_code);
+    }
+    Ok((code, route_json, Some(outcome)))
+}
+
+/// An interval sweep (`conditions --intervals-km`): the maintenance plan as `plan` writes it,
+/// from the same stored results; returns the plan's exit code.
+#[allow(clippy::too_many_arguments)]
+fn write_sweep_plan(
+    s: &Setup,
+    r: &PlannedRoute,
+    inputs: &RouteInputs,
+    iv: &[f64],
+    set: &RuleSet,
+    results: &BTreeMap<String, ConditionResult>,
+    start: Instant,
+    route_json: &mut serde_json::Value,
+) -> crate::Result<u8> {
+    let sw = route::sweep::expand_sweep(inputs, iv)?;
+    let by_id = results.iter().map(|(k, v)| (k.as_str(), v)).collect();
+    let stats = ExecutionStats {
+        from_cache: sw.conditions.len(),
+        ..Default::default()
+    };
+    let plan =
+        super::plan::build_plan(inputs, &sw, iv, set, &by_id, &stats, s.threads, start, None)?;
+    let plan_dir = s.out.join(format!("{}-plan", r.name));
+    if s.json() {
+        crate::plan::render::write_all(&plan, &plan_dir)?;
+        route_json["plan"] = serde_json::json!({
+            "recommended_interval_km": plan.recommended_interval_km,
+            "recommendation": plan.recommendation,
+            "limiting_rules": plan.limiting_rules,
+            "plan": plan_dir.join("plan.json").display().to_string(),
         });
-        if json {
-            eprintln!("{line}");
-        } else {
-            println!("{line}");
-        }
-        if let Some(set) = &rules {
-            let outcome = crate::rules::evaluate(set, &report)?;
-            let rendered = crate::rules::render(&outcome, a.output.get().into());
-            if json {
-                route_json["verdicts"] = serde_json::from_str(&rendered)
-                    .map_err(|e| Error::Other(format!("rule table JSON: {e}")))?;
-            } else {
-                print!("{rendered}");
-            }
-            code = code.max(outcome.exit_code());
-            outcomes.push(outcome);
-        }
-        // An interval sweep (`conditions --intervals-km`): the maintenance plan as `plan` writes
-        // it, from the same stored results.
-        if let Some(iv) = &r.intervals_km {
-            let Some(set) = &rules else {
-                eprintln!(
-                    "note: {}: the conditions cover an interval sweep, but a maintenance plan \
-                     needs rules (`--rules`); only the report at the route's own interval was \
-                     written",
-                    r.name
-                );
-                continue;
-            };
-            let sw = route::sweep::expand_sweep(inputs, iv)?;
-            let by_id = results.iter().map(|(k, v)| (k.as_str(), v)).collect();
-            let stats = ExecutionStats {
-                from_cache: sw.conditions.len(),
-                ..Default::default()
-            };
-            let plan = super::plan::build_plan(
-                inputs, &sw, iv, set, &by_id, &stats, threads, start, None,
-            )?;
-            let plan_dir = out.join(format!("{}-plan", r.name));
-            if json {
-                crate::plan::render::write_all(&plan, &plan_dir)?;
-                route_json["plan"] = serde_json::json!({
-                    "recommended_interval_km": plan.recommended_interval_km,
-                    "recommendation": plan.recommendation,
-                    "limiting_rules": plan.limiting_rules,
-                    "plan": plan_dir.join("plan.json").display().to_string(),
-                });
-            } else {
-                super::plan::write_and_print(
-                    &plan,
-                    &stats,
-                    &plan_dir,
-                    start,
-                    super::output_format::OutputFormat::Text,
-                )?;
-            }
-            code = code.max(super::plan::exit_code(&plan));
-        }
-        routes_json.push(route_json);
+    } else {
+        super::plan::write_and_print(&plan, &stats, &plan_dir, start, OutputFormat::Text)?;
     }
-    if let Some(p) = &junit {
-        crate::report_io::write_atomic(p, crate::rules::junit_xml_routes(&outcomes).as_bytes())?;
-        if json {
-            eprintln!("wrote {}", p.display());
-        } else {
-            println!("wrote {}", p.display());
-        }
-    }
-    if json {
-        super::print_json(&serde_json::json!({ "routes": routes_json, "exit_code": code }))?;
-    }
-    Ok(code)
+    Ok(super::plan::exit_code(&plan))
 }

@@ -10,6 +10,7 @@ pub mod cache;
 pub mod condition;
 pub mod execute;
 pub mod expand;
+pub mod merge;
 pub mod shard;
 pub mod signoff;
 pub mod sweep;
