@@ -190,7 +190,7 @@ pub fn load_series_csv(data: &[u8]) {
             return;
         };
         let column = (table.names.len() > 1).then(|| table.names[table.names.len() - 1].clone());
-        let Ok((x, _)) = crate::cli::rainflow::select_column(&table, &column) else {
+        let Ok((x, _)) = table.select_column(column.as_deref()) else {
             return;
         };
         let (lo, hi) = x
@@ -247,7 +247,7 @@ pub fn spectrum_csv(data: &[u8]) {
 /// A bearing load spectrum for `axlelife life --spectrum`.
 pub fn life_spectrum_csv(data: &[u8]) {
     with_csv_file(data, |path| {
-        let _ = crate::cli::life::read_spectrum(path);
+        let _ = crate::life::spectrum_file::read_spectrum(path);
     });
 }
 
@@ -296,7 +296,7 @@ pub fn numeric_csv_extremes(data: &[u8]) {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
             (l.min(v), h.max(v))
         });
-    if crate::cli::rainflow::check_span(lo, hi, &t, "load_n").is_err() {
+    if t.check_span(lo, hi, "load_n").is_err() {
         return;
     }
     let counted = count_cycles(x, Method::Astm, ResiduePolicy::Half);
@@ -320,7 +320,7 @@ pub fn numeric_csv_extremes(data: &[u8]) {
         if w.is_some_and(|w| w.is_nan() || w <= 0.0) {
             continue;
         }
-        if let Ok(Some((ra, ma))) = crate::cli::rainflow::binning_axes(lo, hi, w, n) {
+        if let Ok(Some((ra, ma))) = crate::fatigue::binning::axes_for(lo, hi, w, n) {
             assert!(ra.width.is_finite() && ma.width.is_finite() && ma.lo.is_finite());
             let mut m = crate::fatigue::RangeMeanMatrix::new(ra, ma);
             for c in &counted.sink.0 {

@@ -20,6 +20,36 @@ pub struct NumericTable {
 }
 
 impl NumericTable {
+    /// Pick `--column` or the only column of the file.
+    pub fn select_column(&self, column: Option<&str>) -> Result<(&[f64], String), Error> {
+        match column {
+            Some(c) => Ok((self.column(c)?, c.to_string())),
+            None if self.names.len() == 1 => Ok((&self.columns[0], self.names[0].clone())),
+            None => Err(InputError::new(format!(
+                "the file has several columns ({}); choose one with --column",
+                self.names.join(", ")
+            ))
+            .in_file(&self.path)
+            .field("--column")
+            .into()),
+        }
+    }
+
+    /// Refuse a series whose range (max − min) is not a finite number (values near ±1.8e308).
+    pub fn check_span(&self, lo: f64, hi: f64, column: &str) -> Result<(), Error> {
+        if (hi - lo).is_finite() && (hi + lo).is_finite() {
+            return Ok(());
+        }
+        Err(InputError::new(format!(
+            "the series spans {} to {}: its cycle ranges overflow (exceed 1.8e308); scale the column",
+            crate::render::num_exact(lo),
+            crate::render::num_exact(hi)
+        ))
+        .in_file(&self.path)
+        .field(format!("column {column}"))
+        .into())
+    }
+
     /// Number of data rows.
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)

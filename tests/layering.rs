@@ -18,16 +18,16 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("signal", &[]),
     ("error", &["render"]),
     ("input", &["error"]),
-    ("table", &["error", "input"]),
+    ("table", &["error", "input", "render"]),
     ("report_io", &["input"]),
-    ("fatigue", &["error"]),
+    ("fatigue", &["error", "input", "render"]),
     ("config", &["error", "input", "render"]),
     ("bearing", &["config", "cpu", "error"]),
     (
         "excitation",
         &["config", "error", "input", "provenance", "render", "table"],
     ),
-    ("life", &["bearing", "config", "error"]),
+    ("life", &["bearing", "config", "error", "render", "table"]),
     (
         "dynamics",
         &["bearing", "config", "cpu", "error", "excitation", "signal"],
@@ -90,16 +90,16 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "table",
         ],
     ),
-    // The fuzz targets' harness drives the library through the same entry points as the
-    // command line, so it sits above `cli`.
+    // The fuzz targets' harness drives the library's readers and checks; it sits at the top but
+    // uses no `cli` code (the command line's checks of file inputs live in the library).
     (
         "fuzzing",
         &[
             "bearing",
-            "cli",
             "config",
             "excitation",
             "fatigue",
+            "life",
             "report",
             "route",
             "rules",

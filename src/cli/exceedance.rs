@@ -1,10 +1,9 @@
 //! `axlelife exceedance`: cumulative exceedance spectrum of rainflow ranges, optionally per km,
 //! scaled to a design distance and extended with a generalised Pareto tail.
 
-use super::rainflow::select_column;
 use crate::config::Validator;
 use crate::error::InputError;
-use crate::fatigue::{count_cycles, fit_gpd, Exceedance, GpdFit, Method, ResiduePolicy};
+use crate::fatigue::{count_cycles, fit_range_tail, Exceedance, GpdFit, Method, ResiduePolicy};
 use crate::table::read_numeric_csv;
 use clap::Args;
 use std::fmt::Write as _;
@@ -70,13 +69,13 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
     v.open_range("--tail-fraction", a.tail_fraction, 0.0, 1.0);
     v.finish()?;
     let table = read_numeric_csv(&a.file)?;
-    let (x, column) = select_column(&table, &a.column)?;
+    let (x, column) = table.select_column(a.column.as_deref())?;
     let (lo, hi) = x
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
             (l.min(v), h.max(v))
         });
-    super::rainflow::check_span(lo, hi, &table, &column)?;
+    table.check_span(lo, hi, &column)?;
     // ASTM counting with half cycles: the same counts as `rainflow` with its defaults.
     let counted = count_cycles(x, Method::Astm, ResiduePolicy::Half);
     let cycles = counted.sink.0;
@@ -91,29 +90,40 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
     let ex = Exceedance::from_cycles(&cycles);
     let total = ex.total();
 
-    // Tail fit: the largest ranges, as many cycles as the fraction of the total count.
+    let (tail, note) = tail_fit(&a, &cycles)?;
+    let csv = exceedance_csv(&a, &ex, tail.as_ref());
+    check_finite_output(&a, &csv, total)?;
+    crate::report_io::write_atomic(&a.out, csv.as_bytes())?;
+    let result = ExceedanceOut {
+        file: a.file.display().to_string(),
+        column: column.to_string(),
+        cycles: cycles.len(),
+        total_count: total,
+        largest_range: ex.max_range().unwrap_or(0.0),
+        out: a.out.display().to_string(),
+        notes: note.lines().map(str::to_string).collect(),
+    };
+    super::output_format::emit(a.output.get(), "Exceedance", &result, || {
+        println!(
+            "{} `{column}`: {} cycles (total count {total}), largest range {}; wrote {}",
+            result.file, result.cycles, result.largest_range, result.out
+        );
+        print!("{note}");
+    })?;
+    Ok(super::EXIT_OK)
+}
+
+/// With `--per-km` and `--extrapolate-km`: the GPD fit of the largest ranges (as many cycles as
+/// `--tail-fraction` of the total count) and its rate per km, and the note lines that say so.
+fn tail_fit(
+    a: &ExceedanceArgs,
+    cycles: &[crate::fatigue::Cycle],
+) -> crate::Result<(Option<(GpdFit, f64)>, String)> {
     let mut tail: Option<(GpdFit, f64)> = None;
     let mut note = String::new();
     if let (Some(k), Some(d)) = (a.per_km, a.extrapolate_km) {
-        let mut rc: Vec<(f64, f64)> = cycles.iter().map(|c| (c.range(), c.count)).collect();
-        rc.sort_by(|p, q| q.0.total_cmp(&p.0));
-        let want = a.tail_fraction * total;
-        let (mut acc, mut u) = (0.0, 0.0);
-        for &(r, c) in &rc {
-            if acc >= want {
-                u = r;
-                break;
-            }
-            acc += c;
-        }
-        let (y, w): (Vec<f64>, Vec<f64>) = rc
-            .iter()
-            .filter(|p| p.0 > u)
-            .map(|p| (p.0 - u, p.1))
-            .unzip();
-        match fit_gpd(u, &y, Some(&w)) {
+        match fit_range_tail(cycles, a.tail_fraction) {
             Ok(fit) => {
-                // Rainflow cycles are separate closed loops, so the ranges are not declustered.
                 let rate = fit.n / k;
                 let top = fit.level_once_in(rate, d);
                 if !top.is_finite() || !rate.is_finite() {
@@ -134,8 +144,8 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
                 }
                 let _ = writeln!(
                     note,
-                    "tail: GPD over range {u} ({} cycles): sigma {:.6}, xi {:.4}; range exceeded once in {d} km: {top:.6}",
-                    fit.n, fit.sigma, fit.xi
+                    "tail: GPD over range {} ({} cycles): sigma {:.6}, xi {:.4}; range exceeded once in {d} km: {top:.6}",
+                    fit.threshold, fit.n, fit.sigma, fit.xi
                 );
                 tail = Some((fit, rate));
             }
@@ -145,6 +155,12 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
         }
     }
 
+    Ok((tail, note))
+}
+
+/// The exceedance CSV: range, cycles, per km and extrapolated counts, and the fitted tail
+/// beyond the largest counted range.
+fn exceedance_csv(a: &ExceedanceArgs, ex: &Exceedance, tail: Option<&(GpdFit, f64)>) -> String {
     let mut csv = String::from("range,cycles");
     if a.per_km.is_some() {
         csv.push_str(",cycles_per_km");
@@ -163,7 +179,7 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
         }
         csv.push('\n');
     }
-    if let (Some((fit, rate)), Some(d)) = (tail, a.extrapolate_km) {
+    if let (Some(&(ref fit, rate)), Some(d)) = (tail, a.extrapolate_km) {
         // Ranges beyond the largest counted one, up to the level exceeded once in D km.
         let r_max = ex.max_range().unwrap_or(0.0);
         let top = fit.level_once_in(rate, d);
@@ -175,9 +191,13 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
             }
         }
     }
-    // Every number written must be finite: a ratio D/K beyond the float range (e.g. --per-km
-    // 1e-300 with --extrapolate-km 1e300) would write inf and NaN.
-    if let Some(bad) = first_nonfinite_cell(&csv) {
+    csv
+}
+
+/// Every number written must be finite: a ratio D/K beyond the float range (e.g. --per-km
+/// 1e-300 with --extrapolate-km 1e300) would write inf and NaN.
+fn check_finite_output(a: &ExceedanceArgs, csv: &str, total: f64) -> crate::Result<()> {
+    if let Some(bad) = first_nonfinite_cell(csv) {
         let mut e = InputError::new(format!(
             "the output would hold a non-finite number ({bad}); the scale factors are out of \
              the float range: cycles/K = {}, cycles·D/K = {}",
@@ -199,22 +219,5 @@ pub fn run(a: ExceedanceArgs) -> crate::Result<u8> {
         };
         return Err(e.into());
     }
-    crate::report_io::write_atomic(&a.out, csv.as_bytes())?;
-    let result = ExceedanceOut {
-        file: a.file.display().to_string(),
-        column: column.to_string(),
-        cycles: cycles.len(),
-        total_count: total,
-        largest_range: ex.max_range().unwrap_or(0.0),
-        out: a.out.display().to_string(),
-        notes: note.lines().map(str::to_string).collect(),
-    };
-    super::output_format::emit(a.output.get(), "Exceedance", &result, || {
-        println!(
-            "{} `{column}`: {} cycles (total count {total}), largest range {}; wrote {}",
-            result.file, result.cycles, result.largest_range, result.out
-        );
-        print!("{note}");
-    })?;
-    Ok(super::EXIT_OK)
+    Ok(())
 }

@@ -1,23 +1,16 @@
 //! `axlelife life`: ISO 281 and raceway-method life of a bearing for a constant load or a
-//! load–revolution spectrum.
-//!
-//! Spectrum CSV (`--spectrum FILE.csv`), one row per load step:
-//! - `radial_n` (required): radial load on the bearing, N, ≥ 0;
-//! - `axial_n` (optional, default 0): axial load, N (sign = direction; |F_a| enters P);
-//! - exactly one of `revolutions` (revolutions at this step, ≥ 0) or `share` (fraction of the
-//!   revolutions, ≥ 0; normalised by their sum). At least one step must have a positive weight.
+//! load–revolution spectrum (`--spectrum`, read by [`crate::life::spectrum_file`]).
 
-use crate::bearing::{solve, AppliedLoad, BearingGeometry, BearingModel, Operating, Raceway};
+use crate::bearing::{BearingGeometry, Raceway};
 use crate::config::{self, BearingSpec, Validator};
 use crate::error::{Error, InputError};
 use crate::life::{
-    self, LoadFactorConstants, LoadFactors, LoadStep, RacewayAccumulator, RacewayRatings,
-    RatingConstants,
+    self, LoadFactorConstants, LoadFactors, LoadStep, RacewayRatings, RatingConstants,
 };
-use crate::table::{read_numeric_csv, NumericTable};
+use crate::table::NumericTable;
 use clap::{ArgGroup, Args};
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(Debug, Args)]
 #[command(group(ArgGroup::new("load").required(true).args(["radial_kn", "spectrum"])))]
@@ -105,111 +98,8 @@ struct Output {
     load_steps: usize,
 }
 
-fn row_error(t: &NumericTable, i: usize, col: &str, v: f64, msg: &str) -> InputError {
-    InputError::new(msg.to_string())
-        .in_file(&t.path)
-        .at(t.line_of(i), t.col_of(col))
-        .field(format!("column {col}"))
-        .value(v)
-}
-
-/// Read and check a spectrum file.
-pub fn read_spectrum(path: &Path) -> crate::Result<Vec<LoadStep>> {
-    let t = read_numeric_csv(path)?;
-    let known = ["radial_n", "axial_n", "revolutions", "share"];
-    let mut errors = Vec::new();
-    for n in &t.names {
-        if !known.contains(&n.as_str()) {
-            errors.push(
-                InputError::new(format!("unknown column; allowed: {}", known.join(", ")))
-                    .in_file(path)
-                    .field(format!("column {n}")),
-            );
-        }
-    }
-    let weight_col = match (t.index_of("revolutions"), t.index_of("share")) {
-        (Some(_), None) => Some("revolutions"),
-        (None, Some(_)) => Some("share"),
-        _ => {
-            errors.push(
-                InputError::new("needs exactly one of the columns `revolutions` or `share`")
-                    .in_file(path),
-            );
-            None
-        }
-    };
-    if t.index_of("radial_n").is_none() {
-        errors.push(
-            InputError::new(format!(
-                "missing column radial_n; the file has: {}",
-                t.names.join(", ")
-            ))
-            .in_file(path),
-        );
-    }
-    if !errors.is_empty() {
-        return Err(crate::Error::Input(errors));
-    }
-    let radial = t.column("radial_n")?;
-    let axial = t.index_of("axial_n").map(|i| &t.columns[i]);
-    let w = t.column(weight_col.expect("checked above"))?;
-    let mut steps = Vec::with_capacity(t.rows());
-    for i in 0..t.rows() {
-        if radial[i] < 0.0 {
-            errors.push(row_error(
-                &t,
-                i,
-                "radial_n",
-                radial[i],
-                "must be ≥ 0 (a radial load magnitude, N)",
-            ));
-        }
-        if w[i] < 0.0 {
-            errors.push(row_error(
-                &t,
-                i,
-                weight_col.unwrap_or(""),
-                w[i],
-                "must be ≥ 0",
-            ));
-        }
-        steps.push(LoadStep {
-            radial_n: radial[i],
-            axial_n: axial.map_or(0.0, |a| a[i]),
-            revolutions: w[i],
-        });
-    }
-    let weight_sum: f64 = steps.iter().map(|s| s.revolutions).sum();
-    if errors.is_empty() && !weight_sum.is_finite() {
-        errors.push(
-            InputError::new(
-                "the column sums beyond the float range (1.8e308); give relative weights \
-                 (e.g. shares) or revolutions in a smaller unit",
-            )
-            .in_file(path)
-            .field(format!("column {}", weight_col.unwrap_or("")))
-            .value(crate::render::num_exact(weight_sum)),
-        );
-    }
-    if errors.is_empty() && weight_sum <= 0.0 {
-        errors.push(
-            InputError::new(format!(
-                "the `{}` column sums to 0; at least one step needs a positive weight",
-                weight_col.unwrap_or("")
-            ))
-            .in_file(path),
-        );
-    }
-    if errors.is_empty() && steps.iter().all(|s| s.radial_n == 0.0 && s.axial_n == 0.0) {
-        errors.push(InputError::new("every load step is zero").in_file(path));
-    }
-    if !errors.is_empty() {
-        return Err(crate::Error::Input(errors));
-    }
-    Ok(steps)
-}
-
-pub fn run(a: LifeArgs) -> crate::Result<u8> {
+/// Range checks of the numeric flags, all reported at once.
+fn check_args(a: &LifeArgs) -> crate::Result<()> {
     let mut v = Validator::for_cli();
     v.optional("--radial-kn", a.radial_kn, |v, f, x| {
         if v.finite(f, x) && !(x > 0.0 && x <= 1e4) {
@@ -227,10 +117,13 @@ pub fn run(a: LifeArgs) -> crate::Result<u8> {
     v.optional("--kappa", a.kappa, |v, f, x| v.range(f, x, 0.1, 100.0));
     v.optional("--ec", a.ec, |v, f, x| v.range(f, x, 0.0, 1.0));
     v.optional("--b-m", a.b_m, |v, f, x| v.range(f, x, 0.5, 2.0));
-    v.finish()?;
+    v.finish()
+}
 
+pub fn run(a: LifeArgs) -> crate::Result<u8> {
+    check_args(&a)?;
     let steps = match (&a.spectrum, a.radial_kn) {
-        (Some(p), _) => read_spectrum(p)?,
+        (Some(p), _) => life::spectrum_file::read_spectrum(p)?,
         (None, Some(fr)) => vec![LoadStep {
             radial_n: fr * 1e3,
             axial_n: a.axial_kn.unwrap_or(0.0) * 1e3,
@@ -263,28 +156,8 @@ pub fn run(a: LifeArgs) -> crate::Result<u8> {
     let lnm = a1 * a_iso.unwrap_or(1.0) * l10;
 
     // Raceway method and contact stresses from the quasi-static roller loads of every step.
-    let model = BearingModel::new(g.clone());
-    let op = Operating {
-        cage_angular_speed: 0.0,
-        gravity: false,
-    };
-    let mut acc = RacewayAccumulator::new(g.rows, g.z);
-    let (mut q_in, mut q_out) = (0.0_f64, 0.0_f64);
-    for (i, s) in steps.iter().enumerate() {
-        if s.revolutions <= 0.0 || (s.radial_n == 0.0 && s.axial_n == 0.0) {
-            acc.add(
-                s.revolutions.max(0.0),
-                &[&vec![0.0; g.z], &vec![0.0; g.z]],
-                &[&vec![0.0; g.z], &vec![0.0; g.z]],
-            );
-            continue;
-        }
-        let load = AppliedLoad {
-            horizontal: 0.0,
-            vertical: s.radial_n,
-            axial: s.axial_n,
-        };
-        let sol = solve(&model, &load, &op).map_err(|e| match (e, &a.spectrum) {
+    let qs =
+        life::quasi_static::raceway_loads(&g, &steps).map_err(|(i, e)| match (e, &a.spectrum) {
             // Name the load-spectrum row (file line) whose load the solver could not balance.
             (Error::Numerical { what, detail }, Some(p)) => Error::Numerical {
                 what,
@@ -297,26 +170,7 @@ pub fn run(a: LifeArgs) -> crate::Result<u8> {
             },
             (e, _) => e,
         })?;
-        let ev = &sol.evaluation;
-        let inner: Vec<Vec<f64>> = ev
-            .rollers
-            .iter()
-            .map(|row| row.iter().map(|q| q.inner).collect())
-            .collect();
-        let outer: Vec<Vec<f64>> = ev
-            .rollers
-            .iter()
-            .map(|row| row.iter().map(|q| q.outer).collect())
-            .collect();
-        // With the cage angle 0 roller j sits at outer-raceway position j in every step.
-        acc.add(
-            s.revolutions,
-            &[&inner[0], &inner[1]],
-            &[&outer[0], &outer[1]],
-        );
-        q_in = q_in.max(inner.iter().flatten().copied().fold(0.0, f64::max));
-        q_out = q_out.max(outer.iter().flatten().copied().fold(0.0, f64::max));
-    }
+    let (acc, q_in, q_out) = (qs.accumulator, qs.q_max_inner_n, qs.q_max_outer_n);
     let rr = RacewayRatings::from_rating(r.c_n, &g, k.lambda_nu);
     let rl = acc.life(&rr);
 
@@ -392,42 +246,46 @@ pub fn run(a: LifeArgs) -> crate::Result<u8> {
     if f != super::output_format::OutputFormat::Text {
         super::output_format::emit(f, "Bearing life", &out, || {})?;
     } else {
-        println!(
-            "bearing {}: C = {:.1} kN ({:?}), C0 = {:.1} kN, γ = {:.4}, f_c = {:.2}",
-            out.bearing,
-            out.c_n / 1e3,
-            out.c_source,
-            out.c0_n / 1e3,
-            out.gamma,
-            out.fc
-        );
-        println!(
-            "e = {:.4}, Y1 = {:.3}, Y2 = {:.3}, Y0 = {:.3}; P_eq = {:.1} kN, P0 = {:.1} kN",
-            out.e,
-            out.y1,
-            out.y2,
-            out.y0,
-            out.p_eq_n / 1e3,
-            out.p0_static_n / 1e3
-        );
-        println!(
-            "ISO 281: L10 = {:.4e} 10⁶ rev = {:.4e} km; a1 ({}, {} %) = {}, L_nm = {:.4e} km",
-            out.l10_mrev, out.l10_km, out.a1_edition, out.reliability_pct, out.a1, out.lnm_km
-        );
-        println!(
-            "raceway method: L10 = {:.4e} 10⁶ rev = {:.4e} km (ratio to ISO 281 {:.3})",
-            out.raceway_l10_mrev, out.raceway_l10_km, out.raceway_to_iso_ratio
-        );
-        println!(
-            "Hertz p0: inner {:.0} MPa, outer {:.0} MPa; static safety S0 = {:.2}",
-            out.p0_inner_mpa, out.p0_outer_mpa, out.s0
-        );
-        if let (Some(y), Some(ly)) = (out.l10_years, out.lnm_years) {
-            println!(
-                "at {:.0} km/year: L10 {y:.1} years, L_nm {ly:.1} years",
-                a.annual_km.unwrap_or(0.0)
-            );
-        }
+        print_text(&out, a.annual_km);
     }
     Ok(super::EXIT_OK)
+}
+
+fn print_text(out: &Output, annual_km: Option<f64>) {
+    println!(
+        "bearing {}: C = {:.1} kN ({:?}), C0 = {:.1} kN, γ = {:.4}, f_c = {:.2}",
+        out.bearing,
+        out.c_n / 1e3,
+        out.c_source,
+        out.c0_n / 1e3,
+        out.gamma,
+        out.fc
+    );
+    println!(
+        "e = {:.4}, Y1 = {:.3}, Y2 = {:.3}, Y0 = {:.3}; P_eq = {:.1} kN, P0 = {:.1} kN",
+        out.e,
+        out.y1,
+        out.y2,
+        out.y0,
+        out.p_eq_n / 1e3,
+        out.p0_static_n / 1e3
+    );
+    println!(
+        "ISO 281: L10 = {:.4e} 10⁶ rev = {:.4e} km; a1 ({}, {} %) = {}, L_nm = {:.4e} km",
+        out.l10_mrev, out.l10_km, out.a1_edition, out.reliability_pct, out.a1, out.lnm_km
+    );
+    println!(
+        "raceway method: L10 = {:.4e} 10⁶ rev = {:.4e} km (ratio to ISO 281 {:.3})",
+        out.raceway_l10_mrev, out.raceway_l10_km, out.raceway_to_iso_ratio
+    );
+    println!(
+        "Hertz p0: inner {:.0} MPa, outer {:.0} MPa; static safety S0 = {:.2}",
+        out.p0_inner_mpa, out.p0_outer_mpa, out.s0
+    );
+    if let (Some(y), Some(ly)) = (out.l10_years, out.lnm_years) {
+        println!(
+            "at {:.0} km/year: L10 {y:.1} years, L_nm {ly:.1} years",
+            annual_km.unwrap_or(0.0)
+        );
+    }
 }

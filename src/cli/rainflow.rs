@@ -1,11 +1,10 @@
 //! `axlelife rainflow`: count a load series from a CSV file.
 
 use crate::config::Validator;
-use crate::error::InputError;
 use crate::fatigue::{
     binning::Matrix, Axis, CycleList, Method, Rainflow, RangeMeanMatrix, ResiduePolicy,
 };
-use crate::table::{read_numeric_csv, NumericTable};
+use crate::table::read_numeric_csv;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -111,154 +110,6 @@ struct Output {
     binning: Option<BinningOut>,
 }
 
-/// Pick `--column` or the only column of the file.
-pub(crate) fn select_column<'t>(
-    t: &'t NumericTable,
-    column: &Option<String>,
-) -> crate::Result<(&'t [f64], String)> {
-    match column {
-        Some(c) => Ok((t.column(c)?, c.clone())),
-        None if t.names.len() == 1 => Ok((&t.columns[0], t.names[0].clone())),
-        None => Err(InputError::new(format!(
-            "the file has several columns ({}); choose one with --column",
-            t.names.join(", ")
-        ))
-        .in_file(&t.path)
-        .field("--column")
-        .into()),
-    }
-}
-
-/// Refuse a series whose range (max − min) is not a finite number (values near ±1.8e308).
-pub(crate) fn check_span(lo: f64, hi: f64, t: &NumericTable, column: &str) -> crate::Result<()> {
-    if (hi - lo).is_finite() && (hi + lo).is_finite() {
-        return Ok(());
-    }
-    Err(InputError::new(format!(
-        "the series spans {} to {}: its cycle ranges overflow (exceed 1.8e308); scale the column",
-        crate::render::num_exact(lo),
-        crate::render::num_exact(hi)
-    ))
-    .in_file(&t.path)
-    .field(format!("column {column}"))
-    .into())
-}
-
-/// Range and mean axes for `--bin-width W` or `--bins N` over a series from `lo` to `hi` (a
-/// finite span), sized up front: a matrix beyond the memory budget is refused with its size.
-pub(crate) fn binning_axes(
-    lo: f64,
-    hi: f64,
-    bin_width: Option<f64>,
-    bins: Option<i64>,
-) -> crate::Result<Option<(Axis, Axis)>> {
-    let (axes, flag, value) = match (bin_width, bins) {
-        (Some(w), _) => {
-            let mean_lo = (lo / w).floor() * w;
-            // Bin counts as floats first: a tiny width gives more bins than usize holds.
-            let nr = ((hi - lo) / w).floor() + 1.0;
-            let nm = ((hi - mean_lo) / w).floor() + 1.0;
-            if !mean_lo.is_finite() || !(nr * nm).is_finite() {
-                return Err(InputError::new(format!(
-                    "too small for the series' span {} (the bin count overflows)",
-                    crate::render::num_exact(hi - lo)
-                ))
-                .field("--bin-width")
-                .value(crate::render::num_exact(w))
-                .into());
-            }
-            let cells = nr * nm;
-            if let Err(why) = crate::input::check_budget(
-                cells * 8.0,
-                &format!(
-                    "the {} × {} range–mean matrix",
-                    crate::render::num_exact(nr),
-                    crate::render::num_exact(nm)
-                ),
-            ) {
-                return Err(InputError::new(format!(
-                    "{why}; choose a width of at least {} (series span {})",
-                    crate::render::num_exact(min_width(hi - lo)),
-                    crate::render::num_exact(hi - lo)
-                ))
-                .field("--bin-width")
-                .value(crate::render::num_exact(w))
-                .into());
-            }
-            (
-                (
-                    Axis {
-                        lo: 0.0,
-                        width: w,
-                        n: nr as usize,
-                    },
-                    Axis {
-                        lo: mean_lo,
-                        width: w,
-                        n: nm as usize,
-                    },
-                ),
-                "--bin-width",
-                crate::render::num_exact(w),
-            )
-        }
-        (None, Some(n)) => {
-            let nf = n as f64;
-            if let Err(why) = crate::input::check_budget(
-                nf * nf * 8.0,
-                &format!("the {n} × {n} range–mean matrix"),
-            ) {
-                let max = ((crate::input::MEMORY_BUDGET_BYTES / 8) as f64)
-                    .sqrt()
-                    .floor();
-                return Err(InputError::new(format!("{why}; at most {max} bins fit"))
-                    .field("--bins")
-                    .value(n)
-                    .into());
-            }
-            (
-                (
-                    Axis::spanning(0.0, hi - lo, n as usize),
-                    Axis::spanning(lo, hi, n as usize),
-                ),
-                "--bins",
-                n.to_string(),
-            )
-        }
-        (None, None) => return Ok(None),
-    };
-    // The axes must be usable: positive finite widths (a width below the span's resolution
-    // would put every cycle outside).
-    // Subnormal widths (below f64::MIN_POSITIVE ≈ 2.2e-308) are refused too: there the
-    // arithmetic that places a cycle in its bin loses its relative precision (the
-    // numeric_csv_extremes fuzz target put a cycle of a 1e-320 series outside its bins).
-    for ax in [&axes.0, &axes.1] {
-        let top = ax.lo + ax.n as f64 * ax.width;
-        if !(ax.width >= f64::MIN_POSITIVE
-            && ax.width.is_finite()
-            && top.is_finite()
-            && top > ax.lo)
-        {
-            return Err(InputError::new(
-                "gives bins narrower than the resolution of the series' values",
-            )
-            .field(flag)
-            .value(value)
-            .into());
-        }
-    }
-    Ok(Some(axes))
-}
-
-/// Smallest bin width whose range–mean matrix fits the memory budget for a series span.
-fn min_width(span: f64) -> f64 {
-    let cells = (crate::input::MEMORY_BUDGET_BYTES / 8) as f64;
-    // (span/w + 1)² ≤ cells  ⇒  w ≥ span / (√cells − 1); rounded up to 2 significant digits.
-    let w = span / (cells.sqrt() - 1.0);
-    let mag = 10f64.powf(w.log10().floor() - 1.0);
-    (w / mag).ceil() * mag
-}
-
 pub fn run(a: RainflowArgs) -> crate::Result<u8> {
     let mut v = Validator::for_cli();
     v.optional("--bin-width", a.bin_width, |v, f, x| {
@@ -274,14 +125,14 @@ pub fn run(a: RainflowArgs) -> crate::Result<u8> {
     v.non_negative("--hysteresis", a.hysteresis);
     v.finish()?;
     let table = read_numeric_csv(&a.file)?;
-    let (x, column) = select_column(&table, &a.column)?;
+    let (x, column) = table.select_column(a.column.as_deref())?;
     let (lo, hi) = x
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
             (l.min(v), h.max(v))
         });
-    check_span(lo, hi, &table, &column)?;
-    let axes = binning_axes(lo, hi, a.bin_width, a.bins)?;
+    table.check_span(lo, hi, &column)?;
+    let axes = crate::fatigue::binning::axes_for(lo, hi, a.bin_width, a.bins)?;
     let method: Method = a.method.into();
     let policy: ResiduePolicy = a.residue.into();
     // One axis pair even when not binning (unused then), so that the counter has one type.

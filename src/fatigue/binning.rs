@@ -168,6 +168,123 @@ impl CycleSink for FromToMatrix {
     }
 }
 
+/// Range and mean axes for `--bin-width W` or `--bins N` over a series from `lo` to `hi` (a
+/// finite span), sized up front: a matrix beyond the memory budget is refused with its size.
+pub fn axes_for(
+    lo: f64,
+    hi: f64,
+    bin_width: Option<f64>,
+    bins: Option<i64>,
+) -> Result<Option<(Axis, Axis)>, crate::error::Error> {
+    let (axes, flag, value) = match (bin_width, bins) {
+        (Some(w), _) => {
+            let mean_lo = (lo / w).floor() * w;
+            // Bin counts as floats first: a tiny width gives more bins than usize holds.
+            let nr = ((hi - lo) / w).floor() + 1.0;
+            let nm = ((hi - mean_lo) / w).floor() + 1.0;
+            if !mean_lo.is_finite() || !(nr * nm).is_finite() {
+                return Err(crate::error::InputError::new(format!(
+                    "too small for the series' span {} (the bin count overflows)",
+                    crate::render::num_exact(hi - lo)
+                ))
+                .field("--bin-width")
+                .value(crate::render::num_exact(w))
+                .into());
+            }
+            let cells = nr * nm;
+            if let Err(why) = crate::input::check_budget(
+                cells * 8.0,
+                &format!(
+                    "the {} × {} range–mean matrix",
+                    crate::render::num_exact(nr),
+                    crate::render::num_exact(nm)
+                ),
+            ) {
+                return Err(crate::error::InputError::new(format!(
+                    "{why}; choose a width of at least {} (series span {})",
+                    crate::render::num_exact(min_width(hi - lo)),
+                    crate::render::num_exact(hi - lo)
+                ))
+                .field("--bin-width")
+                .value(crate::render::num_exact(w))
+                .into());
+            }
+            (
+                (
+                    Axis {
+                        lo: 0.0,
+                        width: w,
+                        n: nr as usize,
+                    },
+                    Axis {
+                        lo: mean_lo,
+                        width: w,
+                        n: nm as usize,
+                    },
+                ),
+                "--bin-width",
+                crate::render::num_exact(w),
+            )
+        }
+        (None, Some(n)) => {
+            let nf = n as f64;
+            if let Err(why) = crate::input::check_budget(
+                nf * nf * 8.0,
+                &format!("the {n} × {n} range–mean matrix"),
+            ) {
+                let max = ((crate::input::MEMORY_BUDGET_BYTES / 8) as f64)
+                    .sqrt()
+                    .floor();
+                return Err(crate::error::InputError::new(format!(
+                    "{why}; at most {max} bins fit"
+                ))
+                .field("--bins")
+                .value(n)
+                .into());
+            }
+            (
+                (
+                    Axis::spanning(0.0, hi - lo, n as usize),
+                    Axis::spanning(lo, hi, n as usize),
+                ),
+                "--bins",
+                n.to_string(),
+            )
+        }
+        (None, None) => return Ok(None),
+    };
+    // The axes must be usable: positive finite widths (a width below the span's resolution
+    // would put every cycle outside).
+    // Subnormal widths (below f64::MIN_POSITIVE ≈ 2.2e-308) are refused too: there the
+    // arithmetic that places a cycle in its bin loses its relative precision (the
+    // numeric_csv_extremes fuzz target put a cycle of a 1e-320 series outside its bins).
+    for ax in [&axes.0, &axes.1] {
+        let top = ax.lo + ax.n as f64 * ax.width;
+        if !(ax.width >= f64::MIN_POSITIVE
+            && ax.width.is_finite()
+            && top.is_finite()
+            && top > ax.lo)
+        {
+            return Err(crate::error::InputError::new(
+                "gives bins narrower than the resolution of the series' values",
+            )
+            .field(flag)
+            .value(value)
+            .into());
+        }
+    }
+    Ok(Some(axes))
+}
+
+/// Smallest bin width whose range–mean matrix fits the memory budget for a series span.
+fn min_width(span: f64) -> f64 {
+    let cells = (crate::input::MEMORY_BUDGET_BYTES / 8) as f64;
+    // (span/w + 1)² ≤ cells  ⇒  w ≥ span / (√cells − 1); rounded up to 2 significant digits.
+    let w = span / (cells.sqrt() - 1.0);
+    let mag = 10f64.powf(w.log10().floor() - 1.0);
+    (w / mag).ceil() * mag
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -27,8 +27,8 @@ pub use exceedance::Exceedance;
 pub use level_crossing::{level_crossings, LevelCrossing};
 pub use miner::{damage_equivalent_level, DamageSum, PowerLaw};
 pub use pot::{
-    decluster_peaks, fit_gpd, gpd_covariance, select_threshold, GpdFit, ThresholdCandidate,
-    ThresholdChoice,
+    decluster_peaks, fit_gpd, fit_range_tail, gpd_covariance, select_threshold, GpdFit,
+    ThresholdCandidate, ThresholdChoice,
 };
 pub use rainflow::{
     count_cycles, CountTotal, Counted, Cycle, CycleList, CycleSink, Method, Rainflow, ResiduePolicy,

@@ -429,6 +429,31 @@ pub fn select_threshold(
     })
 }
 
+/// Peaks-over-threshold fit of the largest rainflow ranges: the threshold is the range below
+/// which lies the share `1 − tail_fraction` of the total cycle count, and the excesses over it
+/// are fitted weighted by their cycle counts. Rainflow cycles are separate closed loops, so the
+/// ranges are not declustered.
+pub fn fit_range_tail(cycles: &[super::Cycle], tail_fraction: f64) -> Result<GpdFit, Error> {
+    let total: f64 = cycles.iter().map(|c| c.count).sum();
+    let mut rc: Vec<(f64, f64)> = cycles.iter().map(|c| (c.range(), c.count)).collect();
+    rc.sort_by(|p, q| q.0.total_cmp(&p.0));
+    let want = tail_fraction * total;
+    let (mut acc, mut u) = (0.0, 0.0);
+    for &(r, c) in &rc {
+        if acc >= want {
+            u = r;
+            break;
+        }
+        acc += c;
+    }
+    let (y, w): (Vec<f64>, Vec<f64>) = rc
+        .iter()
+        .filter(|p| p.0 > u)
+        .map(|p| (p.0 - u, p.1))
+        .unzip();
+    fit_gpd(u, &y, Some(&w))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

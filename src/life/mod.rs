@@ -5,7 +5,9 @@
 //! Takes plain typed loads; knows nothing of the dynamics.
 
 pub mod iso281;
+pub mod quasi_static;
 pub mod raceway;
+pub mod spectrum_file;
 
 pub use iso281::{
     a1, a1_formula, a_iso, equivalent_load_spectrum, fatigue_load_limit, fc_formula, fc_table,
