@@ -145,65 +145,7 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(&name));
     if a.dry_run {
-        let rows: Vec<DryRunCondition> = exp
-            .conditions
-            .iter()
-            .zip(&exp.ids)
-            .map(|(c, id)| DryRunCondition {
-                id,
-                speed_kmh: significant(c.speed_kmh, 6),
-                payload_kg: significant(c.payload_kg, 6),
-                polygon_mm: c
-                    .polygon
-                    .iter()
-                    .map(|h| significant(h.amplitude_mm, 6))
-                    .collect(),
-                measured_wheels: c.wheel_harmonics.len(),
-                measured_largest_mm: c
-                    .wheel_harmonics
-                    .iter()
-                    .flat_map(|w| w.harmonics.iter())
-                    .map(|h| significant(h.amplitude_mm, 6))
-                    .fold(0.0, f64::max),
-                seed: c.seed,
-                seed_text: c.seed.to_string(),
-            })
-            .collect();
-        let list = DryRun {
-            route: &name,
-            conditions: rows.len(),
-            list: rows,
-        };
-        super::output_format::emit(
-            a.output.get(),
-            &format!("Conditions of {name}"),
-            &list,
-            || {
-                let tick = super::output_format::human;
-                for c in &list.list {
-                    let polygon: Vec<String> = c.polygon_mm.iter().map(|&x| tick(x)).collect();
-                    let measured = if c.measured_wheels == 0 {
-                        String::new()
-                    } else {
-                        format!(
-                            " measured wheels ({} wheels, largest order {} mm)",
-                            c.measured_wheels,
-                            tick(c.measured_largest_mm)
-                        )
-                    };
-                    println!(
-                        "{} {} km/h payload {} kg polygon [{}] mm{measured} seed {}",
-                        c.id,
-                        tick(c.speed_kmh),
-                        tick(c.payload_kg),
-                        polygon.join(", "),
-                        c.seed
-                    );
-                }
-                println!("{} conditions", list.conditions);
-            },
-        )?;
-        return Ok(super::EXIT_OK);
+        return print_dry_run(&a, &name, &exp);
     }
     // The output folder must be usable before hours of simulation.
     crate::report_io::check_output_dir(&out, "--out")?;
@@ -279,6 +221,69 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         Some(o) => super::check::print_outcome(o, format.into(), a.junit.as_deref()),
         None => Ok(super::EXIT_OK),
     }
+}
+
+/// `--dry-run`: the conditions the route expands to, nothing simulated.
+fn print_dry_run(a: &RunArgs, name: &str, exp: &route::expand::Expansion) -> crate::Result<u8> {
+    let rows: Vec<DryRunCondition> = exp
+        .conditions
+        .iter()
+        .zip(&exp.ids)
+        .map(|(c, id)| DryRunCondition {
+            id,
+            speed_kmh: significant(c.speed_kmh, 6),
+            payload_kg: significant(c.payload_kg, 6),
+            polygon_mm: c
+                .polygon
+                .iter()
+                .map(|h| significant(h.amplitude_mm, 6))
+                .collect(),
+            measured_wheels: c.wheel_harmonics.len(),
+            measured_largest_mm: c
+                .wheel_harmonics
+                .iter()
+                .flat_map(|w| w.harmonics.iter())
+                .map(|h| significant(h.amplitude_mm, 6))
+                .fold(0.0, f64::max),
+            seed: c.seed,
+            seed_text: c.seed.to_string(),
+        })
+        .collect();
+    let list = DryRun {
+        route: name,
+        conditions: rows.len(),
+        list: rows,
+    };
+    super::output_format::emit(
+        a.output.get(),
+        &format!("Conditions of {name}"),
+        &list,
+        || {
+            let tick = super::output_format::human;
+            for c in &list.list {
+                let polygon: Vec<String> = c.polygon_mm.iter().map(|&x| tick(x)).collect();
+                let measured = if c.measured_wheels == 0 {
+                    String::new()
+                } else {
+                    format!(
+                        " measured wheels ({} wheels, largest order {} mm)",
+                        c.measured_wheels,
+                        tick(c.measured_largest_mm)
+                    )
+                };
+                println!(
+                    "{} {} km/h payload {} kg polygon [{}] mm{measured} seed {}",
+                    c.id,
+                    tick(c.speed_kmh),
+                    tick(c.payload_kg),
+                    polygon.join(", "),
+                    c.seed
+                );
+            }
+            println!("{} conditions", list.conditions);
+        },
+    )?;
+    Ok(super::EXIT_OK)
 }
 
 /// A numerical failure names its condition by id: add where on the route that condition is run

@@ -6,7 +6,7 @@ use crate::config::{self, track::TrackSpec, BearingSpec, CaseSpec, Loaded, Vehic
 use crate::dynamics::coupled::channel_names_for;
 use crate::dynamics::vehicle_case::{
     run_vehicle_case, BearingForces, BearingRowValue, PositionValue, RowShare, SpectrumSummary,
-    VehicleCaseInputs, WheelForceSummary,
+    VehicleCaseInputs, VehicleCaseResult, WheelForceSummary,
 };
 use crate::excitation::spectra::Spectrum;
 use crate::Error;
@@ -121,71 +121,11 @@ pub fn run(
     };
     let bearing =
         config::load_referenced::<BearingSpec, _>("bearing", bearing_ref, loaded, "bearing")?.value;
-    // A curve that no steady equilibrium can take is refused before the static solve (the same
-    // limit as for route segments, `route::max_uncompensated_acceleration`).
-    if let Some(c) = &case.curve {
-        let limit = crate::route::max_uncompensated_acceleration(vehicle);
-        let acc = crate::route::uncompensated_acceleration(
-            case.speed_kmh,
-            c.radius_m,
-            c.cant_mm,
-            vehicle.wheel_rail.contact_spacing_m,
-        );
-        if acc.abs() > limit {
-            return Err(config::field_error(
-                loaded,
-                "speed_kmh",
-                crate::render::num_exact(case.speed_kmh),
-                format!(
-                    "uncompensated lateral acceleration {acc:.2} m/s² in the {} m curve with {} mm \
-                     cant is beyond what the wheel–rail contact can carry ({limit:.2} m/s² for this \
-                     vehicle): there is no steady curving equilibrium",
-                    c.radius_m, c.cant_mm
-                ),
-            ));
-        }
-    }
+    check_curve(loaded, vehicle)?;
     let names = channel_names_for(&bearing);
-    let mut record = Vec::new();
-    for (i, ch) in case.output.channels.iter().enumerate() {
-        match names.iter().position(|c| c == ch) {
-            Some(j) => record.push(j),
-            None => {
-                return Err(config::field_error(
-                    loaded,
-                    &format!("output.channels[{i}]"),
-                    ch,
-                    "unknown channel; the vehicle model has per bearing (axlebox1_left … \
-                     axlebox8_right) `_radial_force_n`, `_axial_force_n`, \
-                     `_row{1,2}_max_outer_load_n`, `_row{r}_pos{-8..8}_outer_load_n`, \
-                     `_row{r}_roller{0..16}_outer_load_n`, `_row{r}_roller{j}_inner_load_n`, \
-                     `_box_lateral_acceleration_m_s2`, `_box_vertical_acceleration_m_s2`, and \
-                     per wheel `wheel{1..4}_{left,right}_normal_force_n`, `_lateral_force_n`",
-                ))
-            }
-        }
-    }
+    let record = recorded_channels(loaded, &names)?;
     let (duration, seed) = a.duration_and_seed(case)?;
-    let measured_wheels = match &case.excitation.measured_wheels_file {
-        Some(m) => {
-            let path = std::path::PathBuf::from(config::resolve_relative(m, &loaded.source));
-            crate::route::read_measured_wheels(
-                &path,
-                Some(vehicle.wheelset.wheel_diameter_m * 1000.0),
-            )
-            .map_err(|e| match e {
-                Error::Io { path, source } => config::field_error(
-                    loaded,
-                    "excitation.measured_wheels_file",
-                    m,
-                    format!("cannot read {}: {source}", path.display()),
-                ),
-                other => other,
-            })?
-            .wheels
-        }
-        None => Vec::new(),
-    };
+    let measured_wheels = measured_wheels(loaded, vehicle)?;
     let spectrum = match &case.excitation.track_irregularity {
         Some(t) => Some(load_spectrum(&t.spectrum, loaded)?),
         None => None,
@@ -211,6 +151,126 @@ pub fn run(
         progress,
     )?;
     bar.finish();
+    let summary = summarise(case, &r, &record, &names, seed, duration);
+    let peak_max = summary.peak_outer_contact_load_max_n;
+    super::simulate::write_outputs(&a.out, &summary, &summary.histories, &r.recorder)?;
+    if let Some(w) = crate::dynamics::simulate::health_warning(&summary.numerical_health) {
+        eprintln!("{w}");
+    }
+    super::output_format::emit(
+        a.output.get(),
+        &format!("Simulation: {}", case.name),
+        &summary,
+        || {
+            println!(
+                "{}: peak roller–outer-raceway load {:.2} kN (static bearing load {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
+                case.name,
+                peak_max / 1e3,
+                r.info.static_bearing_load_n / 1e3,
+                r.info.run.steps,
+                r.info.run.time_step_s,
+                summary.realtime_factor
+            );
+            println!(
+                "wrote {}/summary.json and histories.parquet",
+                a.out.display()
+            );
+        },
+    )?;
+    Ok(super::EXIT_OK)
+}
+
+/// A curve that no steady equilibrium can take is refused before the static solve (the same
+/// limit as for route segments, `route::max_uncompensated_acceleration`).
+fn check_curve(loaded: &Loaded<CaseSpec>, vehicle: &VehicleSpec) -> crate::Result<()> {
+    let case = &loaded.value;
+    if let Some(c) = &case.curve {
+        let limit = crate::route::max_uncompensated_acceleration(vehicle);
+        let acc = crate::route::uncompensated_acceleration(
+            case.speed_kmh,
+            c.radius_m,
+            c.cant_mm,
+            vehicle.wheel_rail.contact_spacing_m,
+        );
+        if acc.abs() > limit {
+            return Err(config::field_error(
+                loaded,
+                "speed_kmh",
+                crate::render::num_exact(case.speed_kmh),
+                format!(
+                    "uncompensated lateral acceleration {acc:.2} m/s² in the {} m curve with {} mm \
+                     cant is beyond what the wheel–rail contact can carry ({limit:.2} m/s² for this \
+                     vehicle): there is no steady curving equilibrium",
+                    c.radius_m, c.cant_mm
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Indices of the case's `output.channels` among the model's channel `names`.
+fn recorded_channels(loaded: &Loaded<CaseSpec>, names: &[String]) -> crate::Result<Vec<usize>> {
+    let case = &loaded.value;
+    let mut record = Vec::new();
+    for (i, ch) in case.output.channels.iter().enumerate() {
+        match names.iter().position(|c| c == ch) {
+            Some(j) => record.push(j),
+            None => {
+                return Err(config::field_error(
+                    loaded,
+                    &format!("output.channels[{i}]"),
+                    ch,
+                    "unknown channel; the vehicle model has per bearing (axlebox1_left … \
+                     axlebox8_right) `_radial_force_n`, `_axial_force_n`, \
+                     `_row{1,2}_max_outer_load_n`, `_row{r}_pos{-8..8}_outer_load_n`, \
+                     `_row{r}_roller{0..16}_outer_load_n`, `_row{r}_roller{j}_inner_load_n`, \
+                     `_box_lateral_acceleration_m_s2`, `_box_vertical_acceleration_m_s2`, and \
+                     per wheel `wheel{1..4}_{left,right}_normal_force_n`, `_lateral_force_n`",
+                ))
+            }
+        }
+    }
+    Ok(record)
+}
+
+/// The measured wheels of `excitation.measured_wheels_file`, none without one.
+fn measured_wheels(
+    loaded: &Loaded<CaseSpec>,
+    vehicle: &VehicleSpec,
+) -> crate::Result<Vec<crate::excitation::measured_wheel::WheelHarmonics>> {
+    let case = &loaded.value;
+    Ok(match &case.excitation.measured_wheels_file {
+        Some(m) => {
+            let path = std::path::PathBuf::from(config::resolve_relative(m, &loaded.source));
+            crate::route::read_measured_wheels(
+                &path,
+                Some(vehicle.wheelset.wheel_diameter_m * 1000.0),
+            )
+            .map_err(|e| match e {
+                Error::Io { path, source } => config::field_error(
+                    loaded,
+                    "excitation.measured_wheels_file",
+                    m,
+                    format!("cannot read {}: {source}", path.display()),
+                ),
+                other => other,
+            })?
+            .wheels
+        }
+        None => Vec::new(),
+    })
+}
+
+/// The case's `summary.json`.
+fn summarise(
+    case: &CaseSpec,
+    r: &VehicleCaseResult,
+    record: &[usize],
+    names: &[String],
+    seed: u64,
+    duration: f64,
+) -> Summary {
     let mut excitation = Vec::new();
     if !case.excitation.wheel_polygon.is_empty() {
         excitation.push("wheel_polygon".to_string());
@@ -234,7 +294,7 @@ pub fn run(
         };
         l.iter().map(|l| l.frequency_hz).collect()
     };
-    let summary = Summary {
+    Summary {
         case: case.name.clone(),
         model: "vehicle",
         seed,
@@ -293,30 +353,5 @@ pub fn run(
         wall_time_s: r.info.run.wall_time_s,
         realtime_factor: r.info.run.realtime_factor(),
         static_solve_wall_s: r.info.static_solve_wall_s,
-    };
-    super::simulate::write_outputs(&a.out, &summary, &summary.histories, &r.recorder)?;
-    if let Some(w) = crate::dynamics::simulate::health_warning(&summary.numerical_health) {
-        eprintln!("{w}");
     }
-    super::output_format::emit(
-        a.output.get(),
-        &format!("Simulation: {}", case.name),
-        &summary,
-        || {
-            println!(
-                "{}: peak roller–outer-raceway load {:.2} kN (static bearing load {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
-                case.name,
-                peak_max / 1e3,
-                r.info.static_bearing_load_n / 1e3,
-                r.info.run.steps,
-                r.info.run.time_step_s,
-                summary.realtime_factor
-            );
-            println!(
-                "wrote {}/summary.json and histories.parquet",
-                a.out.display()
-            );
-        },
-    )?;
-    Ok(super::EXIT_OK)
 }

@@ -322,6 +322,91 @@ pub fn run_vehicle_case(
 ) -> Result<VehicleCaseResult, Error> {
     let case = inp.case;
     let speed = case.speed_kmh / 3.6;
+    let rail = rail_input(&inp, speed)?;
+    let wheels = wheel_profiles(&inp);
+    let curve = match &case.curve {
+        Some(c) => Curve::new(
+            c.radius_m,
+            c.cant_mm / 1000.0,
+            inp.vehicle.wheel_rail.contact_spacing_m,
+        ),
+        None => Curve::STRAIGHT,
+    };
+    // Channel layout is known before the run (names do not depend on the state).
+    let names = super::coupled::channel_names_for(inp.bearing);
+    let z = crate::bearing::BearingGeometry::from_spec(inp.bearing).z;
+    let rows = row_first_roller_channels(&names, z)?;
+    let mut record = inp.record.clone();
+    for name in [
+        SPECTRUM_ROLLER_CHANNEL,
+        SPECTRUM_ACCELERATION_CHANNEL,
+        SPECTRUM_RADIAL_FORCE_CHANNEL,
+    ] {
+        record.push(index_of(&names, name)?);
+    }
+    let mut stats = Statistics::new(names.len(), 0.0);
+    let mut rec = Recorder::new(record);
+    let mut alt = RowAlternation {
+        row1: vec![0; rows.len()],
+        row2: vec![0; rows.len()],
+        rows,
+        z,
+        samples: 0,
+    };
+    let info = {
+        let mut obs: [&mut dyn Observer; 3] = [&mut stats, &mut rec, &mut alt];
+        run_vehicle(
+            VehicleRun {
+                vehicle: inp.vehicle,
+                track: inp.track,
+                bearing: inp.bearing,
+                speed_m_s: speed,
+                duration_s: inp.duration_s,
+                settle_s: case.settle_s,
+                start_m: case.start_m,
+                time_step_s: case.time_step_s,
+                output_rate_hz: case.output.rate_hz,
+                curve,
+                payload_kg: case.payload_kg,
+                rail: Box::new(rail),
+                wheels,
+            },
+            &mut obs,
+            progress,
+        )?
+    };
+    debug_assert_eq!(info.channel_names, names);
+    let summary = BearingSummaries::new(&stats.channels, &names, &alt, z)?;
+    let wheel_forces = wheel_force_summaries(&stats.channels, &names)?;
+    let nrec = rec.data.len();
+    let rate = info.output_rate_hz;
+    let roller_load_spectrum = spectrum(SPECTRUM_ROLLER_CHANNEL, &rec.data[nrec - 3], rate);
+    let axlebox_lateral_acceleration_spectrum =
+        spectrum(SPECTRUM_ACCELERATION_CHANNEL, &rec.data[nrec - 2], rate);
+    let bearing_radial_force_spectrum =
+        spectrum(SPECTRUM_RADIAL_FORCE_CHANNEL, &rec.data[nrec - 1], rate);
+    // Drop the spectrum channels unless they were asked for.
+    rec.selected.truncate(inp.record.len());
+    rec.data.truncate(inp.record.len());
+    Ok(VehicleCaseResult {
+        stats: stats.channels,
+        recorder: rec,
+        peak_outer_contact_load_n: summary.peaks,
+        max_outer_contact_load_by_position: summary.by_position,
+        bearing_forces: summary.forces,
+        most_loaded_row: summary.row_shares,
+        roller_load_spectrum,
+        axlebox_lateral_acceleration_spectrum,
+        bearing_radial_force_spectrum,
+        wheel_forces,
+        uncompensated_acceleration_m_s2: curve.uncompensated_acceleration(speed),
+        info,
+    })
+}
+
+/// The rail input of a case: its random irregularity, short-wave roughness and dipped joints.
+fn rail_input(inp: &VehicleCaseInputs, speed: f64) -> Result<RailInput, Error> {
+    let case = inp.case;
     let dips = case
         .excitation
         .dipped_joints
@@ -357,172 +442,166 @@ pub fn run_vehicle_case(
         },
         _ => None,
     };
-    let rail = RailInput {
+    Ok(RailInput {
         irregularity: irr,
         roughness,
         defects: TrackDefects::new(dips),
-    };
+    })
+}
+
+/// The four wheelsets' wheel profiles: round, the case's polygon on one or both wheels, or
+/// measured harmonics (plus the case's polygon where it applies).
+fn wheel_profiles(inp: &VehicleCaseInputs) -> Vec<Box<dyn WheelProfile>> {
+    let ex = &inp.case.excitation;
     let radius = inp.vehicle.wheelset.wheel_diameter_m / 2.0;
-    let harmonics: Vec<Harmonic> = case
-        .excitation
+    let harmonics: Vec<Harmonic> = ex
         .wheel_polygon
         .iter()
         .copied()
         .map(Harmonic::from)
         .collect();
-    let wheels: Vec<Box<dyn WheelProfile>> = (1..=4u32)
+    (1..=4u32)
         .map(|w| {
-            let on = case.excitation.polygon_wheelsets.is_empty()
-                || case.excitation.polygon_wheelsets.contains(&w);
-            let polygon = WheelPolygon::new(radius, harmonics.clone());
+            let on = ex.polygon_wheelsets.is_empty() || ex.polygon_wheelsets.contains(&w);
             if inp.measured_wheels.iter().any(|m| m.wheelset == w) {
-                use crate::excitation::measured_wheel::WheelSide;
-                let side = |k: usize, s: WheelSide| {
-                    let poly_here = on
-                        && match case.excitation.polygon_side {
-                            PolygonSide::Both => true,
-                            PolygonSide::Left => k == 0,
-                            PolygonSide::Right => k == 1,
-                        };
-                    let mut h: Vec<Harmonic> = if poly_here {
-                        harmonics.clone()
-                    } else {
-                        Vec::new()
-                    };
-                    h.extend(
-                        inp.measured_wheels
-                            .iter()
-                            .filter(|m| m.wheelset == w && m.side == s)
-                            .flat_map(|m| m.harmonics.iter().copied().map(Harmonic::from)),
-                    );
-                    WheelPolygon::new(radius, h)
-                };
-                return Box::new(TwoWheels([
-                    side(0, WheelSide::Left),
-                    side(1, WheelSide::Right),
-                ])) as Box<dyn WheelProfile>;
+                return Box::new(measured_wheelset(inp, w, on, radius, &harmonics))
+                    as Box<dyn WheelProfile>;
             }
-            match (on && !harmonics.is_empty(), case.excitation.polygon_side) {
+            let polygon = WheelPolygon::new(radius, harmonics.clone());
+            match (on && !harmonics.is_empty(), ex.polygon_side) {
                 (false, _) => Box::new(RoundWheel) as Box<dyn WheelProfile>,
                 (true, PolygonSide::Both) => Box::new(polygon),
                 (true, PolygonSide::Left) => Box::new(OneWheel { polygon, wheel: 0 }),
                 (true, PolygonSide::Right) => Box::new(OneWheel { polygon, wheel: 1 }),
             }
         })
-        .collect();
-    let curve = match &case.curve {
-        Some(c) => Curve::new(
-            c.radius_m,
-            c.cant_mm / 1000.0,
-            inp.vehicle.wheel_rail.contact_spacing_m,
-        ),
-        None => Curve::STRAIGHT,
+        .collect()
+}
+
+/// Wheelset `w` with measured wheels: per side the measured harmonics, plus the case's polygon
+/// when it is `on` this wheelset and side.
+fn measured_wheelset(
+    inp: &VehicleCaseInputs,
+    w: u32,
+    on: bool,
+    radius: f64,
+    harmonics: &[Harmonic],
+) -> TwoWheels {
+    use crate::excitation::measured_wheel::WheelSide;
+    let side = |k: usize, s: WheelSide| {
+        let poly_here = on
+            && match inp.case.excitation.polygon_side {
+                PolygonSide::Both => true,
+                PolygonSide::Left => k == 0,
+                PolygonSide::Right => k == 1,
+            };
+        let mut h: Vec<Harmonic> = if poly_here {
+            harmonics.to_vec()
+        } else {
+            Vec::new()
+        };
+        h.extend(
+            inp.measured_wheels
+                .iter()
+                .filter(|m| m.wheelset == w && m.side == s)
+                .flat_map(|m| m.harmonics.iter().copied().map(Harmonic::from)),
+        );
+        WheelPolygon::new(radius, h)
     };
-    // Channel layout is known before the run (names do not depend on the state).
-    let names = super::coupled::channel_names_for(inp.bearing);
-    let z = crate::bearing::BearingGeometry::from_spec(inp.bearing).z;
+    TwoWheels([side(0, WheelSide::Left), side(1, WheelSide::Right)])
+}
+
+/// Per bearing, the channel indices of roller 0's outer load in row 1 and row 2 (the
+/// per-roller channels of a row are consecutive, see `coupled::channels`).
+fn row_first_roller_channels(names: &[String], z: usize) -> Result<Vec<(usize, usize)>, Error> {
     let mut rows = Vec::new();
     for b in bearing_names() {
-        let a = index_of(&names, &format!("{b}_row1_roller0_outer_load_n"))?;
-        let c = index_of(&names, &format!("{b}_row2_roller0_outer_load_n"))?;
-        // The per-roller channels of a row are consecutive (see coupled::channels).
+        let a = index_of(names, &format!("{b}_row1_roller0_outer_load_n"))?;
+        let c = index_of(names, &format!("{b}_row2_roller0_outer_load_n"))?;
         debug_assert_eq!(
             names[a + z - 1],
             format!("{b}_row1_roller{}_outer_load_n", z - 1)
         );
         rows.push((a, c));
     }
-    let roller = index_of(&names, SPECTRUM_ROLLER_CHANNEL)?;
-    let acc = index_of(&names, SPECTRUM_ACCELERATION_CHANNEL)?;
-    let radial = index_of(&names, SPECTRUM_RADIAL_FORCE_CHANNEL)?;
-    let mut record = inp.record.clone();
-    record.push(roller);
-    record.push(acc);
-    record.push(radial);
-    let mut stats = Statistics::new(names.len(), 0.0);
-    let mut rec = Recorder::new(record);
-    let mut alt = RowAlternation {
-        row1: vec![0; rows.len()],
-        row2: vec![0; rows.len()],
-        rows,
-        z,
-        samples: 0,
-    };
-    let info = {
-        let mut obs: [&mut dyn Observer; 3] = [&mut stats, &mut rec, &mut alt];
-        run_vehicle(
-            VehicleRun {
-                vehicle: inp.vehicle,
-                track: inp.track,
-                bearing: inp.bearing,
-                speed_m_s: speed,
-                duration_s: inp.duration_s,
-                settle_s: case.settle_s,
-                start_m: case.start_m,
-                time_step_s: case.time_step_s,
-                output_rate_hz: case.output.rate_hz,
-                curve,
-                payload_kg: case.payload_kg,
-                rail: Box::new(rail),
-                wheels,
-            },
-            &mut obs,
-            progress,
-        )?
-    };
-    debug_assert_eq!(info.channel_names, names);
-    let st = &stats.channels;
-    let get = |name: &str| -> Result<&ChannelStats, Error> { Ok(&st[index_of(&names, name)?]) };
-    let mut peaks = Vec::new();
-    let mut by_pos = Vec::new();
-    let mut forces = Vec::new();
-    let mut row_shares = Vec::new();
-    let positions: Vec<i64> = {
-        let mut p: Vec<i64> = (0..z)
+    Ok(rows)
+}
+
+/// The per-bearing summaries of a vehicle case, from the channel statistics.
+struct BearingSummaries {
+    peaks: Vec<BearingRowValue>,
+    by_position: Vec<PositionValue>,
+    forces: Vec<BearingForces>,
+    row_shares: Vec<RowShare>,
+}
+
+impl BearingSummaries {
+    fn new(
+        st: &[ChannelStats],
+        names: &[String],
+        alt: &RowAlternation,
+        z: usize,
+    ) -> Result<Self, Error> {
+        let get = |name: &str| -> Result<&ChannelStats, Error> { Ok(&st[index_of(names, name)?]) };
+        let mut out = BearingSummaries {
+            peaks: Vec::new(),
+            by_position: Vec::new(),
+            forces: Vec::new(),
+            row_shares: Vec::new(),
+        };
+        let mut positions: Vec<i64> = (0..z)
             .map(|j| crate::bearing::position_of_roller(j, z))
             .collect();
-        p.sort_unstable();
-        p
-    };
-    for (k, b) in bearing_names().into_iter().enumerate() {
-        for row in 1..=2u32 {
-            peaks.push(BearingRowValue {
-                bearing: b.clone(),
-                row,
-                value: get(&format!("{b}_row{row}_max_outer_load_n"))?.max,
-            });
-            for &p in &positions {
-                by_pos.push(PositionValue {
+        positions.sort_unstable();
+        for (k, b) in bearing_names().into_iter().enumerate() {
+            for row in 1..=2u32 {
+                out.peaks.push(BearingRowValue {
                     bearing: b.clone(),
                     row,
-                    position: p,
-                    value: get(&format!("{b}_row{row}_pos{p}_outer_load_n"))?.max,
+                    value: get(&format!("{b}_row{row}_max_outer_load_n"))?.max,
                 });
+                for &p in &positions {
+                    out.by_position.push(PositionValue {
+                        bearing: b.clone(),
+                        row,
+                        position: p,
+                        value: get(&format!("{b}_row{row}_pos{p}_outer_load_n"))?.max,
+                    });
+                }
             }
+            let r = get(&format!("{b}_radial_force_n"))?;
+            let a = get(&format!("{b}_axial_force_n"))?;
+            out.forces.push(BearingForces {
+                bearing: b.clone(),
+                radial_mean_n: r.mean,
+                radial_max_n: r.max,
+                axial_mean_n: a.mean,
+                axial_min_n: a.min,
+                axial_max_n: a.max,
+            });
+            let n = alt.samples.max(1) as f64;
+            out.row_shares.push(RowShare {
+                bearing: b,
+                row1_share: alt.row1[k] as f64 / n,
+                row2_share: alt.row2[k] as f64 / n,
+            });
         }
-        let r = get(&format!("{b}_radial_force_n"))?;
-        let a = get(&format!("{b}_axial_force_n"))?;
-        forces.push(BearingForces {
-            bearing: b.clone(),
-            radial_mean_n: r.mean,
-            radial_max_n: r.max,
-            axial_mean_n: a.mean,
-            axial_min_n: a.min,
-            axial_max_n: a.max,
-        });
-        let n = alt.samples.max(1) as f64;
-        row_shares.push(RowShare {
-            bearing: b,
-            row1_share: alt.row1[k] as f64 / n,
-            row2_share: alt.row2[k] as f64 / n,
-        });
+        Ok(out)
     }
-    let mut wheel_forces = Vec::new();
+}
+
+/// Per wheel, the peak, minimum and mean normal force and the lateral force.
+fn wheel_force_summaries(
+    st: &[ChannelStats],
+    names: &[String],
+) -> Result<Vec<WheelForceSummary>, Error> {
+    let get = |name: &str| -> Result<&ChannelStats, Error> { Ok(&st[index_of(names, name)?]) };
+    let mut out = Vec::new();
     for w in 1..=4 {
         for s in ["left", "right"] {
             let nf = get(&format!("wheel{w}_{s}_normal_force_n"))?;
             let lf = get(&format!("wheel{w}_{s}_lateral_force_n"))?;
-            wheel_forces.push(WheelForceSummary {
+            out.push(WheelForceSummary {
                 wheel: format!("wheel{w}_{s}"),
                 normal_peak_n: nf.max,
                 normal_min_n: nf.min,
@@ -532,39 +611,7 @@ pub fn run_vehicle_case(
             });
         }
     }
-    let nrec = rec.data.len();
-    let roller_load_spectrum = spectrum(
-        SPECTRUM_ROLLER_CHANNEL,
-        &rec.data[nrec - 3],
-        info.output_rate_hz,
-    );
-    let axlebox_lateral_acceleration_spectrum = spectrum(
-        SPECTRUM_ACCELERATION_CHANNEL,
-        &rec.data[nrec - 2],
-        info.output_rate_hz,
-    );
-    let bearing_radial_force_spectrum = spectrum(
-        SPECTRUM_RADIAL_FORCE_CHANNEL,
-        &rec.data[nrec - 1],
-        info.output_rate_hz,
-    );
-    // Drop the spectrum channels unless they were asked for.
-    rec.selected.truncate(inp.record.len());
-    rec.data.truncate(inp.record.len());
-    Ok(VehicleCaseResult {
-        stats: stats.channels,
-        recorder: rec,
-        peak_outer_contact_load_n: peaks,
-        max_outer_contact_load_by_position: by_pos,
-        bearing_forces: forces,
-        most_loaded_row: row_shares,
-        roller_load_spectrum,
-        axlebox_lateral_acceleration_spectrum,
-        bearing_radial_force_spectrum,
-        wheel_forces,
-        uncompensated_acceleration_m_s2: curve.uncompensated_acceleration(speed),
-        info,
-    })
+    Ok(out)
 }
 
 #[cfg(test)]

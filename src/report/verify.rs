@@ -83,6 +83,24 @@ pub fn verify(r: &Report, origin: &Path) -> Result<(), Error> {
                 .value(value),
         );
     };
+    check_digest(r, &mut fail);
+    check_coverage(r, &mut fail);
+    check_bearing_ids(r, &mut fail);
+    check_bearing_values(r, &mut fail);
+    check_worst_bearing(r, &mut fail);
+    check_conditions(r, &mut fail);
+    if errs.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Input(errs))
+    }
+}
+
+/// Records one problem: field path, value, message.
+type Fail<'a> = dyn FnMut(String, String, String) + 'a;
+
+/// The content digest matches the content; a coverage block without a digest means it was removed.
+fn check_digest(r: &Report, fail: &mut Fail) {
     match (&r.content_digest, &r.coverage) {
         (Some(d), _) => {
             let want = content_digest(r);
@@ -105,6 +123,10 @@ pub fn verify(r: &Report, origin: &Path) -> Result<(), Error> {
         ),
         (None, None) => {}
     }
+}
+
+/// The coverage block names the bearings and conditions the report has.
+fn check_coverage(r: &Report, fail: &mut Fail) {
     if let Some(c) = &r.coverage {
         let have = coverage_of(r);
         if c.bearings != have.bearings {
@@ -128,7 +150,10 @@ pub fn verify(r: &Report, origin: &Path) -> Result<(), Error> {
             );
         }
     }
-    // The eight axle boxes, each once.
+}
+
+/// The eight axle boxes, each once.
+fn check_bearing_ids(r: &Report, fail: &mut Fail) {
     let want = bearing_ids();
     let mut seen = HashSet::new();
     for (i, b) in r.bearings.iter().enumerate() {
@@ -161,7 +186,10 @@ pub fn verify(r: &Report, origin: &Path) -> Result<(), Error> {
             ),
         );
     }
-    // Lives: finite and positive.
+}
+
+/// Lives finite and positive, loads and factors finite and ≥ 0, shares in [0, 1].
+fn check_bearing_values(r: &Report, fail: &mut Fail) {
     for (i, b) in r.bearings.iter().enumerate() {
         let mut life = |name: &str, x: f64| {
             if !(x.is_finite() && x > 0.0) {
@@ -220,7 +248,10 @@ pub fn verify(r: &Report, origin: &Path) -> Result<(), Error> {
             }
         }
     }
-    // The worst bearing: one of them, with the smallest L10.
+}
+
+/// The worst bearing: one of the report's, with the smallest L10.
+fn check_worst_bearing(r: &Report, fail: &mut Fail) {
     match r.bearings.iter().find(|b| b.id == r.worst_bearing) {
         None => fail(
             "worst_bearing".into(),
@@ -250,6 +281,10 @@ pub fn verify(r: &Report, origin: &Path) -> Result<(), Error> {
             }
         }
     }
+}
+
+/// At least one condition, ids unique, weights finite and ≥ 0.
+fn check_conditions(r: &Report, fail: &mut Fail) {
     if r.conditions.is_empty() {
         fail(
             "conditions".into(),
@@ -273,11 +308,6 @@ pub fn verify(r: &Report, origin: &Path) -> Result<(), Error> {
                 "must be a finite number ≥ 0".into(),
             );
         }
-    }
-    if errs.is_empty() {
-        Ok(())
-    } else {
-        Err(Error::Input(errs))
     }
 }
 
