@@ -39,7 +39,7 @@ fn bench(c: &mut Criterion) {
             for _ in 0..steps {
                 z.step(rs).unwrap();
             }
-            black_box(rs.bearings[0].max_outer())
+            black_box(rs.last.bearings[0].max_outer())
         })
     });
     g.throughput(Throughput::Elements(1));

@@ -51,7 +51,7 @@ fn static_equilibrium_shares_the_weight_between_the_eight_bearings() {
     let zero = vec![0.0; n];
     let mut f = vec![0.0; n];
     m.forces(0.0, &x, &zero, &mut f);
-    for (k, ev) in m.bearings.iter().enumerate() {
+    for (k, ev) in m.last.bearings.iter().enumerate() {
         // Vertical force the rollers put on the journal (bearing frame: force_on_inner[1] < 0
         // pushes the journal down): it must equal the bearing's share of the borne weight.
         let fv = -ev.force_on_inner[1];
@@ -70,7 +70,7 @@ fn static_equilibrium_shares_the_weight_between_the_eight_bearings() {
     }
     // Each wheel carries a quarter of the bogie's share plus its half wheelset.
     let per_wheel = (m.layout.bearing_borne_mass() / 8.0 + 1627.0 / 2.0) * 9.80665;
-    for nf in m.normal_force.iter().flatten().flatten() {
+    for nf in m.last.normal_force.iter().flatten().flatten() {
         assert!((nf / per_wheel - 1.0).abs() < 5e-3, "{nf} vs {per_wheel}");
     }
 }
@@ -142,13 +142,13 @@ fn with_creep_contact_the_vehicle_stands_on_the_track_without_restraints() {
     let x = static_equilibrium(&mut m, x0, 1e-6 * p0).unwrap();
     let mut f = vec![0.0; n];
     m.forces(0.0, &x, &vec![0.0; n], &mut f);
-    for (k, ev) in m.bearings.iter().enumerate() {
+    for (k, ev) in m.last.bearings.iter().enumerate() {
         let fv = -ev.force_on_inner[1];
         assert!((fv / p0 - 1.0).abs() < 5e-3, "bearing {k}: {fv} vs {p0}");
     }
     // Symmetric vehicle on a straight, perfect track: no lateral force at any wheel beyond the
     // inward components of the inclined normal forces, which cancel per wheelset.
-    for ws in m.lateral_force.iter().flatten() {
+    for ws in m.last.lateral_force.iter().flatten() {
         assert!(
             (ws[0] + ws[1]).abs() < 1e-3 * p0,
             "net lateral force {ws:?}"
@@ -211,7 +211,7 @@ fn a_7000_m_curve_with_cant_deficiency_loads_every_bearing_axially_by_the_latera
     let x = static_equilibrium(&mut m, x0, 1e-6 * p0).unwrap();
     let mut f = vec![0.0; n];
     m.forces(0.0, &x, &vec![0.0; n], &mut f);
-    let fy: Vec<f64> = m.journal_forces.iter().map(|j| j[1]).collect();
+    let fy: Vec<f64> = m.last.journal_forces.iter().map(|j| j[1]).collect();
     let total: f64 = fy.iter().sum();
     let expect = borne * a[0];
     eprintln!("expected {expect:.0} N, bearings {fy:.0?}, total {total:.0} N");
@@ -227,16 +227,16 @@ fn a_7000_m_curve_with_cant_deficiency_loads_every_bearing_axially_by_the_latera
             "bearing {k}: {f} N of {expect} N"
         );
         // The bearing's axial load is that lateral force (its radial plane is vertical).
-        let ev = &m.bearings[k];
+        let ev = &m.last.bearings[k];
         assert!((ev.force_on_inner[2].abs() / f.abs() - 1.0).abs() < 1e-6);
     }
     // The vertical share is still carried within 0.5 % of the cant-plane weight per bearing
     // on average (roll moves load to the outer side).
-    let fv: f64 = m.bearings.iter().map(|e| -e.force_on_inner[1]).sum();
+    let fv: f64 = m.last.bearings.iter().map(|e| -e.force_on_inner[1]).sum();
     assert!((fv / (-borne * a[1]) - 1.0).abs() < 5e-3, "{fv}");
     let outer: f64 = (0..8)
         .filter(|k| k % 2 == 1)
-        .map(|k| -m.bearings[k].force_on_inner[1])
+        .map(|k| -m.last.bearings[k].force_on_inner[1])
         .sum();
     assert!(
         outer > 0.5 * fv,

@@ -184,6 +184,36 @@ struct BearingFault {
     force: [f64; 3],
 }
 
+/// What the last force evaluation of a [`CoupledModel`] found: the observers read it after
+/// each step, the integrator reads the creep dampers.
+pub struct LastEvaluation {
+    /// Bearings `[bogie][axle][side]` flattened.
+    pub bearings: Vec<BearingEvaluation>,
+    /// Wheel–rail contact normal and lateral forces `[bogie][axle][side]`, N.
+    pub normal_force: [[[f64; 2]; 2]; 2],
+    pub lateral_force: [[[f64; 2]; 2]; 2],
+    /// Force of each bearing on its journal, vehicle frame [x, y, z], N.
+    pub journal_forces: [[f64; 3]; 8],
+    /// Each bearing's moment on its journal, conjugate to the journal-minus-box slope
+    /// [dx/dy, dz/dy], N·m.
+    pub journal_moments: [[f64; 2]; 8],
+    /// Set when a bearing force is non-finite or absurd.
+    bearing_fault: Option<BearingFault>,
+    /// The lateral creep damper of each wheel ([bogie][axle][side] flattened): treated
+    /// implicitly by the integrator.
+    dampers: Vec<ImplicitDamper>,
+}
+
+/// Working buffers of the force evaluation, kept to avoid allocating per step.
+struct Scratch {
+    /// sin(kπx/L) up to the largest of the three mode counts: the vertical and lateral rail
+    /// beams span the same window, so one recurrence gives all three shapes (each its leading
+    /// `phi_len` values).
+    phi_all: Vec<f64>,
+    /// Buffer of the track force routines (so that they inline into this model's CPU path).
+    track: Vec<f64>,
+}
+
 pub struct CoupledModel {
     pub layout: VehicleLayout,
     pub bearing: BearingModel,
@@ -199,31 +229,13 @@ pub struct CoupledModel {
     /// Offsets of the rail states: [bogie][rail] vertical and lateral.
     v_off: [[usize; 2]; 2],
     l_off: [[usize; 2]; 2],
-    /// Last evaluation: bearings `[bogie][axle][side]`, contact normal forces
-    /// `[bogie][axle][side]`.
-    pub bearings: Vec<BearingEvaluation>,
-    pub normal_force: [[[f64; 2]; 2]; 2],
-    pub lateral_force: [[[f64; 2]; 2]; 2],
-    /// Last evaluation: force of each bearing on its journal, vehicle frame [x, y, z], N.
-    pub journal_forces: [[f64; 3]; 8],
-    /// Last evaluation: each bearing's moment on its journal, conjugate to the journal-minus-box
-    /// slope [dx/dy, dz/dy], N·m.
-    pub journal_moments: [[f64; 2]; 8],
+    /// What the last force evaluation found.
+    pub last: LastEvaluation,
     /// Outer-raceway position numbers, −Z/2..Z/2.
     positions: Vec<i64>,
     /// Mode counts of the vertical, lateral-bending and torsion rail beams.
     phi_len: [usize; 3],
-    /// Scratch sin(kπx/L) up to the largest of the three mode counts: the vertical and lateral
-    /// rail beams span the same window, so one recurrence gives all three shapes (each its
-    /// leading `phi_len` values).
-    phi_all: Vec<f64>,
-    /// Scratch of the track force routines (so that they inline into this model's CPU path).
-    track_scratch: Vec<f64>,
-    /// Set by [`Dynamics::forces`] when a bearing force is non-finite or absurd.
-    bearing_fault: Option<BearingFault>,
-    /// The lateral creep damper of each wheel ([bogie][axle][side] flattened), updated by every
-    /// force evaluation: treated implicitly by the integrator.
-    dampers: Vec<ImplicitDamper>,
+    scratch: Scratch,
     /// Declare the creep dampers to the integrator (default). `false` integrates the creep
     /// force explicitly: only for the test that shows why not.
     pub implicit_creep: bool,
@@ -325,12 +337,13 @@ impl CoupledModel {
             })
             .collect();
         CoupledModel {
-            dampers,
             implicit_creep: true,
             positions,
             phi_len: [track_v.modes(), ny, nt],
-            phi_all: vec![0.0; track_v.modes().max(ny).max(nt)],
-            track_scratch: vec![0.0; track_v.scratch_len().max(track_l.scratch_len())],
+            scratch: Scratch {
+                phi_all: vec![0.0; track_v.modes().max(ny).max(nt)],
+                track: vec![0.0; track_v.scratch_len().max(track_l.scratch_len())],
+            },
             layout,
             bearing,
             track_v,
@@ -343,12 +356,15 @@ impl CoupledModel {
             mass,
             v_off,
             l_off,
-            bearings: (0..8).map(|_| BearingEvaluation::new(z)).collect(),
-            normal_force: [[[0.0; 2]; 2]; 2],
-            lateral_force: [[[0.0; 2]; 2]; 2],
-            journal_forces: [[0.0; 3]; 8],
-            journal_moments: [[0.0; 2]; 8],
-            bearing_fault: None,
+            last: LastEvaluation {
+                bearings: (0..8).map(|_| BearingEvaluation::new(z)).collect(),
+                normal_force: [[[0.0; 2]; 2]; 2],
+                lateral_force: [[[0.0; 2]; 2]; 2],
+                journal_forces: [[0.0; 3]; 8],
+                journal_moments: [[0.0; 2]; 8],
+                bearing_fault: None,
+                dampers,
+            },
         }
     }
 
@@ -502,7 +518,7 @@ impl CoupledModel {
             f[track..].fill(f64::NAN);
         }
 
-        self.bearing_fault = None;
+        self.last.bearing_fault = None;
         // Vehicle suspensions, the wheelsets' bending modes, and gravity.
         self.layout.mb.add_element_forces(x, v, f);
         self.layout.add_modal_forces(x, v, f);
@@ -514,7 +530,7 @@ impl CoupledModel {
         for i in 0..2 {
             for r in 0..2 {
                 let o = self.v_off[i][r];
-                let buf = &mut self.track_scratch;
+                let buf = &mut self.scratch.track;
                 self.track_v
                     .forces_with(&x[o..o + nv], &v[o..o + nv], &mut f[o..o + nv], buf);
                 let o = self.l_off[i][r];
@@ -580,18 +596,19 @@ impl CoupledModel {
                         Some((d_dot, slope_dot)),
                         cage,
                         &op,
-                        &mut self.bearings[k],
+                        &mut self.last.bearings[k],
                     );
                     let fj = load.force;
                     let [gx, gz] = load.moment;
                     // O(1) guard: a non-finite or absurd force; the first fault is kept.
                     let sum = fj[0].abs() + fj[1].abs() + fj[2].abs();
-                    if self.bearing_fault.is_none() && (sum.is_nan() || sum > BEARING_FORCE_LIMIT_N)
+                    if self.last.bearing_fault.is_none()
+                        && (sum.is_nan() || sum > BEARING_FORCE_LIMIT_N)
                     {
-                        self.bearing_fault = Some(BearingFault { k, d, force: fj });
+                        self.last.bearing_fault = Some(BearingFault { k, d, force: fj });
                     }
-                    self.journal_forces[k] = fj;
-                    self.journal_moments[k] = load.moment;
+                    self.last.journal_forces[k] = fj;
+                    self.last.journal_moments[k] = load.moment;
                     apply(w, &rj, &fj, f);
                     apply(bx, &[0.0; 3], &[-fj[0], -fj[1], -fj[2]], f);
                     // The slope-conjugate moment: on the wheelset's roll (+g_z) and yaw (−g_x),
@@ -621,12 +638,14 @@ impl CoupledModel {
                 let kappa = self.p.curve.curvature;
                 let y_curve = 0.5 * kappa * x_car * x_car;
                 // One recurrence for the three beams of the window's length.
-                self.track_v.beam.shapes_up_to(xw, &mut self.phi_all);
+                self.track_v
+                    .beam
+                    .shapes_up_to(xw, &mut self.scratch.phi_all);
                 let [nvm, ny, nt] = self.phi_len;
                 let (phi_v, phi_y, phi_t) = (
-                    &self.phi_all[..nvm],
-                    &self.phi_all[..ny],
-                    &self.phi_all[..nt],
+                    &self.scratch.phi_all[..nvm],
+                    &self.scratch.phi_all[..ny],
+                    &self.scratch.phi_all[..nt],
                 );
                 // The creep dampers' gᵀM⁻¹g over their block (the same for both wheels): the
                 // modes of each beam share one modal mass.
@@ -684,7 +703,7 @@ impl CoupledModel {
                     // The creep damper between wheelset and rail head, g = ∂u/∂v for the
                     // relative lateral velocity u used above: +1 on the wheelset's lateral DOF,
                     // −φ_y on the rail's bending modes, +h φ_t on its torsion modes.
-                    let d = &mut self.dampers[Self::bearing_index(i, j, s)];
+                    let d = &mut self.last.dampers[Self::bearing_index(i, j, s)];
                     d.c = c;
                     let (gy, gt) = d.block.split_at_mut(ny);
                     for (g, p) in gy.iter_mut().zip(phi_y) {
@@ -694,8 +713,8 @@ impl CoupledModel {
                         *g = h * p;
                     }
                     d.block_inverse_mass = Some(block_inverse_mass);
-                    self.normal_force[i][j][s] = n;
-                    self.lateral_force[i][j][s] = fy;
+                    self.last.normal_force[i][j][s] = n;
+                    self.last.lateral_force[i][j][s] = fy;
                     apply(w, &rc, &[fx, fy, n], f);
                     if let Some(fl) = &self.layout.flex {
                         for (k, c) in fl.modes.contact.iter().enumerate() {
@@ -734,7 +753,7 @@ impl Dynamics for CoupledModel {
     }
 
     fn implicit_dampers(&self) -> &[ImplicitDamper] {
-        &self.dampers
+        &self.last.dampers
     }
 
     /// One block per bogie window and rail: its vertical and lateral rail coordinates (coupled
@@ -794,15 +813,17 @@ impl Dynamics for CoupledModel {
             let mut directions = Vec::with_capacity(4);
             for j in 0..2 {
                 let xw = self.wheel_window_x(i, j, 0.0);
-                self.track_v.beam.shapes_up_to(xw, &mut self.phi_all);
+                self.track_v
+                    .beam
+                    .shapes_up_to(xw, &mut self.scratch.phi_all);
                 let mut dv = vec![0.0; nv + nl];
                 let n_v = self.phi_len[0];
-                dv[..n_v].copy_from_slice(&self.phi_all[..n_v]);
+                dv[..n_v].copy_from_slice(&self.scratch.phi_all[..n_v]);
                 let mut dl = vec![0.0; nv + nl];
-                dl[nv..nv + ny].copy_from_slice(&self.phi_all[..ny]);
+                dl[nv..nv + ny].copy_from_slice(&self.scratch.phi_all[..ny]);
                 for (d, p) in dl[nv + ny..]
                     .iter_mut()
-                    .zip(&self.phi_all[..self.phi_len[2]])
+                    .zip(&self.scratch.phi_all[..self.phi_len[2]])
                 {
                     *d = -h * p;
                 }
@@ -864,15 +885,15 @@ impl Dynamics for CoupledModel {
 
     fn health_channel_values(&self, out: &mut [f64]) {
         let mut c = 0;
-        for f in &self.journal_forces {
+        for f in &self.last.journal_forces {
             out[c..c + 3].copy_from_slice(f);
             c += 3;
         }
         for i in 0..2 {
             for j in 0..2 {
                 for s in 0..2 {
-                    out[c] = self.normal_force[i][j][s];
-                    out[c + 1] = self.lateral_force[i][j][s];
+                    out[c] = self.last.normal_force[i][j][s];
+                    out[c + 1] = self.last.lateral_force[i][j][s];
                     c += 2;
                 }
             }
@@ -880,9 +901,9 @@ impl Dynamics for CoupledModel {
     }
 
     fn fault(&self) -> Option<(String, String)> {
-        let f = self.bearing_fault?;
+        let f = self.last.bearing_fault?;
         // The roller to name: the first with a non-finite load, else the most loaded.
-        let ev = &self.bearings[f.k];
+        let ev = &self.last.bearings[f.k];
         let mut worst = (0, 0, f64::NEG_INFINITY);
         'rows: for (row, rollers) in ev.rollers.iter().enumerate() {
             for (j, r) in rollers.iter().enumerate() {
@@ -1113,7 +1134,7 @@ impl super::observers::Observable for CoupledModel {
         let z = self.bearing.geometry.z;
         let mut c = 0;
         for k in 0..8 {
-            let ev = &self.bearings[k];
+            let ev = &self.last.bearings[k];
             let fi = ev.force_on_inner;
             out[c] = (fi[0] * fi[0] + fi[1] * fi[1]).sqrt();
             out[c + 1] = -fi[2];
@@ -1154,8 +1175,8 @@ impl super::observers::Observable for CoupledModel {
         for i in 0..2 {
             for j in 0..2 {
                 for s in 0..2 {
-                    out[c] = self.normal_force[i][j][s];
-                    out[c + 1] = self.lateral_force[i][j][s];
+                    out[c] = self.last.normal_force[i][j][s];
+                    out[c + 1] = self.last.lateral_force[i][j][s];
                     c += 2;
                 }
             }

@@ -66,7 +66,7 @@ mod cpu_path_tests {
                     .chain(&z.a)
                     .map(|v| v.to_bits())
                     .collect();
-            for b in &m.bearings {
+            for b in &m.last.bearings {
                 for row in &b.rollers {
                     bits.extend(row.iter().map(|r| r.outer.to_bits()));
                 }
