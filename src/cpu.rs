@@ -10,6 +10,18 @@
 //! contact law's lanes) and the cache key relies on (it does not name the CPU path). On a build
 //! host without AVX (`build.rs` sets `host_has_avx` otherwise) those tests are ignored with the
 //! reason, not passed.
+//!
+//! Kernels written with explicit vectors (the roller contact law's Newton iteration, the row
+//! sums of the bearing evaluation) are written once, generic over an [`Isa`] ([`lanes`]): the
+//! AVX path's vectors can only be made from an [`Avx`] token, which only [`Avx::detect`]
+//! makes, so a kernel cannot run AVX instructions on a CPU without them whatever its caller
+//! does.
+
+pub mod lanes;
+
+#[cfg(target_arch = "x86_64")]
+pub use lanes::Avx4;
+pub use lanes::{Avx, F64x4, Isa, Portable};
 
 /// The body of a function with an AVX copy: `avx_dispatch!(unsafe_avx_call, portable_call)`
 /// returns the AVX copy's result where the CPU has AVX, else evaluates the portable call. The

@@ -34,6 +34,9 @@
 //! and e_r the roller's radial unit vector.
 
 use super::geometry::{BearingGeometry, G};
+#[cfg(target_arch = "x86_64")]
+use crate::cpu::Avx;
+use crate::cpu::{F64x4, Isa, Portable};
 
 /// Loads of one roller, N.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -46,8 +49,7 @@ pub struct RollerLoad {
     pub stiffness: f64,
 }
 
-/// (u, w, did not leave the domain) of G groups of four rollers (`newton_avx`).
-#[cfg(target_arch = "x86_64")]
+/// (u, w, did not leave the domain) of G groups of four rollers ([`RollerContactLaw::newton_lanes`]).
 type NewtonGroups<const G: usize> = ([[f64; 4]; G], [[f64; 4]; G], [[bool; 4]; G]);
 
 /// Per-roller contact law with the constants precomputed (no allocation, no trigonometry per call).
@@ -192,8 +194,8 @@ impl RollerContactLaw {
 
     /// Rollers per call of [`Self::solve_squeezed`]: two groups of four on the AVX path.
     #[inline(always)]
-    const fn squeezed_batch<const AVX: bool>() -> usize {
-        if AVX {
+    const fn squeezed_batch<I: Isa>() -> usize {
+        if I::AVX {
             8
         } else {
             4
@@ -221,8 +223,9 @@ impl RollerContactLaw {
     /// forwarding, which cost more than the iterations).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn solve_squeezed<const AVX: bool>(
+    fn solve_squeezed<I: Isa>(
         &self,
+        isa: I,
         idx: &[usize],
         delta: &[f64],
         f_rad: &[f64],
@@ -232,7 +235,7 @@ impl RollerContactLaw {
         out: &mut [RollerLoad],
         uw: &mut [[f64; 2]],
     ) {
-        debug_assert!(!idx.is_empty() && idx.len() <= Self::squeezed_batch::<AVX>());
+        debug_assert!(!idx.is_empty() && idx.len() <= Self::squeezed_batch::<I>());
         // Missing lanes repeat the first roller; their results are dropped.
         let lane = |l: usize| idx[l.min(idx.len() - 1)];
         let four =
@@ -245,38 +248,26 @@ impl RollerContactLaw {
             w[4 * g..4 * g + 4].copy_from_slice(&wg);
             ok[4 * g..4 * g + 4].copy_from_slice(&og);
         };
-        if AVX {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: AVX = true only in the copy of the evaluation compiled with AVX, which
-            // runs after the run-time check (see `crate::cpu`).
-            unsafe {
-                if idx.len() <= 4 {
-                    let (ug, wg, og) = self.newton_avx::<1>(
-                        [four(delta, 0)],
-                        [four(beta, 0)],
-                        [start4(0, 0)],
-                        [start4(1, 0)],
-                    );
-                    put(0, (ug[0], wg[0], og[0]));
-                } else {
-                    let (ug, wg, og) = self.newton_avx::<2>(
-                        [four(delta, 0), four(delta, 1)],
-                        [four(beta, 0), four(beta, 1)],
-                        [start4(0, 0), start4(0, 1)],
-                        [start4(1, 0), start4(1, 1)],
-                    );
-                    for g in 0..2 {
-                        put(g, (ug[g], wg[g], og[g]));
-                    }
-                }
-            }
-            #[cfg(not(target_arch = "x86_64"))]
-            unreachable!("AVX path on a non-x86-64 target")
-        } else {
-            put(
-                0,
-                self.newton4(four(delta, 0), four(beta, 0), start4(0, 0), start4(1, 0)),
+        if idx.len() <= 4 {
+            let (ug, wg, og) = self.newton_lanes::<I, 1>(
+                isa,
+                [four(delta, 0)],
+                [four(beta, 0)],
+                [start4(0, 0)],
+                [start4(1, 0)],
             );
+            put(0, (ug[0], wg[0], og[0]));
+        } else {
+            let (ug, wg, og) = self.newton_lanes::<I, 2>(
+                isa,
+                [four(delta, 0), four(delta, 1)],
+                [four(beta, 0), four(beta, 1)],
+                [start4(0, 0), start4(0, 1)],
+                [start4(1, 0), start4(1, 1)],
+            );
+            for g in 0..2 {
+                put(g, (ug[g], wg[g], og[g]));
+            }
         }
         for (l, &j) in idx.iter().enumerate() {
             let (d, f) = (delta[j], f_rad[j]);
@@ -299,8 +290,9 @@ impl RollerContactLaw {
     /// [`Self::squeezed_batch`] as its pass 2 takes them), into `out`: for the bit-identity
     /// test.
     #[cfg(test)]
-    fn loads_warm_batched<const AVX: bool>(
+    fn loads_warm_batched<I: Isa>(
         &self,
+        isa: I,
         delta: &[f64; 8],
         f_rad: &[f64; 8],
         uw: &mut [[f64; 2]],
@@ -321,187 +313,75 @@ impl RollerContactLaw {
             (start[l], warm_used[l]) = self.newton_start(delta[l], &mut uw[l]);
             idx.push(l);
         }
-        for batch in idx.chunks(Self::squeezed_batch::<AVX>()) {
-            self.solve_squeezed::<AVX>(batch, delta, f_rad, &beta, &start, &warm_used, out, uw);
+        for batch in idx.chunks(Self::squeezed_batch::<I>()) {
+            self.solve_squeezed(isa, batch, delta, f_rad, &beta, &start, &warm_used, out, uw);
         }
     }
 
-    /// [`RollerContactLaw::newton`] on four lanes: each lane does the scalar iteration's
-    /// operations in its order (IEEE lane-wise, no fused multiply-add) and stops at the scalar
-    /// iteration's test, so each lane's (u, w) is the scalar result to the bit. Returns
-    /// (u, w, did not leave the domain).
+    /// [`RollerContactLaw::newton`] on G groups of four lanes: each lane does the scalar
+    /// iteration's operations in its order (IEEE lane-wise, no fused multiply-add) and stops
+    /// at the scalar iteration's test, so each lane's (u, w) is the scalar result to the bit.
+    /// Returns (u, w, did not leave the domain) per group. The groups run side by side because
+    /// an iteration is one chain of dependent multiplies and a division: one group leaves the
+    /// core idle most of the time.
     #[inline(always)]
-    fn newton4(
+    fn newton_lanes<I: Isa, const G: usize>(
         &self,
-        delta: [f64; 4],
-        beta: [f64; 4],
-        u0: [f64; 4],
-        w0: [f64; 4],
-    ) -> ([f64; 4], [f64; 4], [bool; 4]) {
-        use wide::f64x4;
-        let (delta, beta) = (f64x4::from(delta), f64x4::from(beta));
-        let (mut u, mut w) = (f64x4::from(u0), f64x4::from(w0));
-        let mut run = f64x4::splat(f64::from_bits(u64::MAX));
-        let mut failed = f64x4::ZERO;
-        let a = f64x4::splat(self.a);
-        let zero = f64x4::ZERO;
-        let (one, nine, ten, ninety) = (
-            f64x4::splat(1.0),
-            f64x4::splat(9.0),
-            f64x4::splat(10.0),
-            f64x4::splat(90.0),
-        );
-        let ten_a = f64x4::splat(10.0 * self.a);
-        let tol = f64x4::splat(1e-9);
-        for _ in 0..30 {
-            if !run.any() {
-                break;
-            }
-            let (u2, w2) = (u * u, w * w);
-            let (u4, w4) = (u2 * u2, w2 * w2);
-            let (u8, w8) = (u4 * u4, w4 * w4);
-            let (u9, w9) = (u8 * u, w8 * w);
-            let (u10, w10) = (u9 * u, w9 * w);
-            let g1 = u9 + w9 - delta;
-            let g2 = w10 - a * u10 + beta;
-            let inv_det = one / (ninety * u8 * w8 * (w + a * u));
-            let du = -(ten * w9 * g1 - nine * w8 * g2) * inv_det;
-            let dw = -(nine * u8 * g2 + ten_a * u9 * g1) * inv_det;
-            let (un, wn) = (u + du, w + dw);
-            let inside = un.simd_gt(zero) & wn.simd_gt(zero);
-            failed |= run & !inside;
-            run &= inside;
-            u = run.select(un, u);
-            w = run.select(wn, w);
-            let done = du.abs().simd_le(tol * u) & dw.abs().simd_le(tol * w);
-            run &= !done;
-        }
-        let failed = failed.to_bitmask();
-        (
-            u.to_array(),
-            w.to_array(),
-            std::array::from_fn(|l| failed & (1 << l) == 0),
-        )
-    }
-
-    /// [`Self::newton4`] on G groups of four rollers, one AVX register per quantity and group
-    /// (`wide`'s four-lane type is two SSE2 registers in a baseline build, whatever the
-    /// caller's target features): the same IEEE operations lane by lane in the same order, so
-    /// the same bits (tested). The groups run side by side because an iteration is one chain
-    /// of dependent multiplies and a division: one group leaves the core idle most of the
-    /// time.
-    ///
-    /// # Safety
-    /// The CPU must have AVX.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx")]
-    #[inline]
-    unsafe fn newton_avx<const G: usize>(
-        &self,
+        isa: I,
         delta: [[f64; 4]; G],
         beta: [[f64; 4]; G],
         u0: [[f64; 4]; G],
         w0: [[f64; 4]; G],
     ) -> NewtonGroups<G> {
-        use std::arch::x86_64::*;
-        // SAFETY: AVX is enabled for this function; the loads and stores are of [f64; 4].
-        unsafe {
-            let load = |v: &[f64; 4]| _mm256_loadu_pd(v.as_ptr());
-            let delta = delta.each_ref().map(load);
-            let beta = beta.each_ref().map(load);
-            let mut u = u0.each_ref().map(load);
-            let mut w = w0.each_ref().map(load);
-            let all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-            let mut run = [all; G];
-            let mut failed = [_mm256_setzero_pd(); G];
-            let a = _mm256_set1_pd(self.a);
-            let zero = _mm256_setzero_pd();
-            let one = _mm256_set1_pd(1.0);
-            let nine = _mm256_set1_pd(9.0);
-            let ten = _mm256_set1_pd(10.0);
-            let ninety = _mm256_set1_pd(90.0);
-            let ten_a = _mm256_set1_pd(10.0 * self.a);
-            let tol = _mm256_set1_pd(1e-9);
-            // |x|: clear the sign bit; −x: flip it.
-            let abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
-            let sign = _mm256_set1_pd(-0.0);
-            for _ in 0..30 {
-                if run.iter().all(|&r| _mm256_movemask_pd(r) == 0) {
-                    break;
-                }
-                for g in 0..G {
-                    let (u, w, run, failed) = (&mut u[g], &mut w[g], &mut run[g], &mut failed[g]);
-                    let (u2, w2) = (_mm256_mul_pd(*u, *u), _mm256_mul_pd(*w, *w));
-                    let (u4, w4) = (_mm256_mul_pd(u2, u2), _mm256_mul_pd(w2, w2));
-                    let (u8, w8) = (_mm256_mul_pd(u4, u4), _mm256_mul_pd(w4, w4));
-                    let (u9, w9) = (_mm256_mul_pd(u8, *u), _mm256_mul_pd(w8, *w));
-                    let (u10, w10) = (_mm256_mul_pd(u9, *u), _mm256_mul_pd(w9, *w));
-                    // g1 = u9 + w9 − δ; g2 = w10 − a u10 + β.
-                    let g1 = _mm256_sub_pd(_mm256_add_pd(u9, w9), delta[g]);
-                    let g2 = _mm256_add_pd(_mm256_sub_pd(w10, _mm256_mul_pd(a, u10)), beta[g]);
-                    // 1 / (90 u8 w8 (w + a u)), multiplied left to right as in `newton4`.
-                    let det = _mm256_mul_pd(
-                        _mm256_mul_pd(_mm256_mul_pd(ninety, u8), w8),
-                        _mm256_add_pd(*w, _mm256_mul_pd(a, *u)),
-                    );
-                    let inv_det = _mm256_div_pd(one, det);
-                    // du = −(10 w9 g1 − 9 w8 g2) inv_det; dw = −(9 u8 g2 + 10a u9 g1) inv_det.
-                    let du = _mm256_mul_pd(
-                        _mm256_xor_pd(
-                            _mm256_sub_pd(
-                                _mm256_mul_pd(_mm256_mul_pd(ten, w9), g1),
-                                _mm256_mul_pd(_mm256_mul_pd(nine, w8), g2),
-                            ),
-                            sign,
-                        ),
-                        inv_det,
-                    );
-                    let dw = _mm256_mul_pd(
-                        _mm256_xor_pd(
-                            _mm256_add_pd(
-                                _mm256_mul_pd(_mm256_mul_pd(nine, u8), g2),
-                                _mm256_mul_pd(_mm256_mul_pd(ten_a, u9), g1),
-                            ),
-                            sign,
-                        ),
-                        inv_det,
-                    );
-                    let (un, wn) = (_mm256_add_pd(*u, du), _mm256_add_pd(*w, dw));
-                    let inside = _mm256_and_pd(
-                        _mm256_cmp_pd::<_CMP_GT_OQ>(un, zero),
-                        _mm256_cmp_pd::<_CMP_GT_OQ>(wn, zero),
-                    );
-                    *failed = _mm256_or_pd(*failed, _mm256_andnot_pd(inside, *run));
-                    *run = _mm256_and_pd(*run, inside);
-                    *u = _mm256_blendv_pd(*u, un, *run);
-                    *w = _mm256_blendv_pd(*w, wn, *run);
-                    let done = _mm256_and_pd(
-                        _mm256_cmp_pd::<_CMP_LE_OQ>(
-                            _mm256_and_pd(du, abs_mask),
-                            _mm256_mul_pd(tol, *u),
-                        ),
-                        _mm256_cmp_pd::<_CMP_LE_OQ>(
-                            _mm256_and_pd(dw, abs_mask),
-                            _mm256_mul_pd(tol, *w),
-                        ),
-                    );
-                    *run = _mm256_andnot_pd(done, *run);
-                }
+        let v = |a: [f64; 4]| isa.load(a);
+        let (delta, beta) = (delta.map(v), beta.map(v));
+        let (mut u, mut w) = (u0.map(v), w0.map(v));
+        let mut run = [isa.splat(f64::from_bits(u64::MAX)); G];
+        let mut failed = [isa.splat(0.0); G];
+        let a = isa.splat(self.a);
+        let zero = isa.splat(0.0);
+        let (one, nine, ten, ninety) = (
+            isa.splat(1.0),
+            isa.splat(9.0),
+            isa.splat(10.0),
+            isa.splat(90.0),
+        );
+        let ten_a = isa.splat(10.0 * self.a);
+        let tol = isa.splat(1e-9);
+        for _ in 0..30 {
+            if run.iter().all(|r| r.bitmask() == 0) {
+                break;
             }
-            let store = |v: __m256d| {
-                let mut o = [0.0; 4];
-                _mm256_storeu_pd(o.as_mut_ptr(), v);
-                o
-            };
-            (
-                u.map(store),
-                w.map(store),
-                failed.map(|f| {
-                    let f = _mm256_movemask_pd(f);
-                    std::array::from_fn(|l| f & (1 << l) == 0)
-                }),
-            )
+            for g in 0..G {
+                let (u, w, run, failed) = (&mut u[g], &mut w[g], &mut run[g], &mut failed[g]);
+                let (u2, w2) = (*u * *u, *w * *w);
+                let (u4, w4) = (u2 * u2, w2 * w2);
+                let (u8, w8) = (u4 * u4, w4 * w4);
+                let (u9, w9) = (u8 * *u, w8 * *w);
+                let (u10, w10) = (u9 * *u, w9 * *w);
+                let g1 = u9 + w9 - delta[g];
+                let g2 = w10 - a * u10 + beta[g];
+                let inv_det = one / (ninety * u8 * w8 * (*w + a * *u));
+                let du = -(ten * w9 * g1 - nine * w8 * g2) * inv_det;
+                let dw = -(nine * u8 * g2 + ten_a * u9 * g1) * inv_det;
+                let (un, wn) = (*u + du, *w + dw);
+                let inside = un.gt(zero) & wn.gt(zero);
+                *failed = *failed | inside.and_not(*run);
+                *run = *run & inside;
+                *u = run.select(un, *u);
+                *w = run.select(wn, *w);
+                let done = du.abs().le(tol * *u) & dw.abs().le(tol * *w);
+                *run = done.and_not(*run);
+            }
         }
+        (
+            u.map(F64x4::to_array),
+            w.map(F64x4::to_array),
+            failed.map(|f| {
+                let f = f.bitmask();
+                std::array::from_fn(|l| f & (1 << l) == 0)
+            }),
+        )
     }
 
     /// Newton on `u⁹ + w⁹ = δ_n`, `w¹⁰ = a u¹⁰ − β` from `start`; None when an iterate leaves
@@ -873,9 +753,22 @@ impl BearingModel {
         with_stiffness: bool,
         out: &mut BearingEvaluation,
     ) {
-        crate::cpu::avx_dispatch!(
-            self.evaluate_tilted_avx(d, tilt, d_dot, cage_angle, op, with_stiffness, out),
-            self.evaluate_tilted_impl::<false>(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx) = Avx::detect() {
+            // SAFETY: the token proves that this CPU has AVX.
+            return unsafe {
+                self.evaluate_tilted_avx(avx, d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+            };
+        }
+        self.evaluate_tilted_impl(
+            Portable,
+            d,
+            tilt,
+            d_dot,
+            cage_angle,
+            op,
+            with_stiffness,
+            out,
         )
     }
 
@@ -884,8 +777,9 @@ impl BearingModel {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     #[allow(clippy::too_many_arguments)]
-    unsafe fn evaluate_tilted_avx(
+    fn evaluate_tilted_avx(
         &self,
+        avx: Avx,
         d: &RingDisplacement,
         tilt: &RingTilt,
         d_dot: Option<(&RingDisplacement, &RingTilt)>,
@@ -894,13 +788,14 @@ impl BearingModel {
         with_stiffness: bool,
         out: &mut BearingEvaluation,
     ) {
-        self.evaluate_tilted_impl::<true>(d, tilt, d_dot, cage_angle, op, with_stiffness, out)
+        self.evaluate_tilted_impl(avx, d, tilt, d_dot, cage_angle, op, with_stiffness, out)
     }
 
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn evaluate_tilted_impl<const AVX: bool>(
+    fn evaluate_tilted_impl<I: Isa>(
         &self,
+        isa: I,
         d: &RingDisplacement,
         tilt: &RingTilt,
         d_dot: Option<(&RingDisplacement, &RingTilt)>,
@@ -982,8 +877,9 @@ impl BearingModel {
                 }
             }
             // Pass 2: the squeezed rollers' contact laws, four (eight with AVX) at a time.
-            for idx in squeezed[..n_squeezed].chunks(RollerContactLaw::squeezed_batch::<AVX>()) {
-                law.solve_squeezed::<AVX>(
+            for idx in squeezed[..n_squeezed].chunks(RollerContactLaw::squeezed_batch::<I>()) {
+                law.solve_squeezed(
+                    isa,
                     idx,
                     delta_s,
                     f_rad_s,
@@ -1040,7 +936,8 @@ impl BearingModel {
                 a_k,
                 lever,
             };
-            let [fs, fcs, qs, ms, mc] = row_sums::<AVX>(
+            let [fs, fcs, qs, ms, mc] = row_sums(
+                isa,
                 &levers,
                 &cphi_s[..z],
                 &sphi_s[..z],
@@ -1082,7 +979,8 @@ struct RowLevers {
 /// bearing); the tail and the portable path run the same operations lane by lane. A function
 /// of slices, so that the compiler knows they do not overlap.
 #[inline(always)]
-fn row_sums<const AVX: bool>(
+fn row_sums<I: Isa>(
+    isa: I,
     lv: &RowLevers,
     cphi: &[f64],
     sphi: &[f64],
@@ -1091,39 +989,26 @@ fn row_sums<const AVX: bool>(
 ) -> [f64; 5] {
     let z = cphi.len();
     let (sphi, f_rad, outer) = (&sphi[..z], &f_rad[..z], &outer[..z]);
-    let mut acc = [[0.0f64; 4]; 5];
+    let mut v = [isa.splat(0.0); 5];
+    let (cos_e, a_k, lever) = (isa.splat(lv.cos_e), isa.splat(lv.a_k), isa.splat(lv.lever));
+    let ld = |x: &[f64], j: usize| {
+        let four: &[f64; 4] = x[j..j + 4].try_into().expect("four elements");
+        isa.load(*four)
+    };
     let mut done = 0;
-    if AVX {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: AVX = true only in the copy of the evaluation compiled with AVX, which runs
-        // after the run-time check (see `crate::cpu`); every load is of four elements at
-        // j + 4 ≤ z.
-        unsafe {
-            use std::arch::x86_64::*;
-            let mut v = [_mm256_setzero_pd(); 5];
-            let (cos_e, a_k, lever) = (
-                _mm256_set1_pd(lv.cos_e),
-                _mm256_set1_pd(lv.a_k),
-                _mm256_set1_pd(lv.lever),
-            );
-            let ld = |x: &[f64], j: usize| _mm256_loadu_pd(x.as_ptr().add(j));
-            while done + 4 <= z {
-                let j = done;
-                let (c, s, fr, q) = (ld(cphi, j), ld(sphi, j), ld(f_rad, j), ld(outer, j));
-                let radial = _mm256_sub_pd(fr, _mm256_mul_pd(q, cos_e));
-                let arm = _mm256_sub_pd(_mm256_mul_pd(fr, a_k), _mm256_mul_pd(q, lever));
-                v[0] = _mm256_add_pd(v[0], _mm256_mul_pd(radial, s));
-                v[1] = _mm256_add_pd(v[1], _mm256_mul_pd(radial, c));
-                v[2] = _mm256_add_pd(v[2], q);
-                v[3] = _mm256_add_pd(v[3], _mm256_mul_pd(arm, s));
-                v[4] = _mm256_add_pd(v[4], _mm256_mul_pd(arm, c));
-                done += 4;
-            }
-            for (a, v) in acc.iter_mut().zip(v) {
-                _mm256_storeu_pd(a.as_mut_ptr(), v);
-            }
-        }
+    while done + 4 <= z {
+        let j = done;
+        let (c, s, fr, q) = (ld(cphi, j), ld(sphi, j), ld(f_rad, j), ld(outer, j));
+        let radial = fr - q * cos_e;
+        let arm = fr * a_k - q * lever;
+        v[0] = v[0] + radial * s;
+        v[1] = v[1] + radial * c;
+        v[2] = v[2] + q;
+        v[3] = v[3] + arm * s;
+        v[4] = v[4] + arm * c;
+        done += 4;
     }
+    let mut acc = v.map(F64x4::to_array);
     for j in done..z {
         let (c, s, fr, q, l) = (cphi[j], sphi[j], f_rad[j], outer[j], j % 4);
         let radial = fr - q * lv.cos_e;
@@ -1213,9 +1098,10 @@ mod tests {
                 let mut uw = uw.clone();
                 let mut out = [RollerLoad::default(); 8];
                 if avx {
-                    law.loads_warm_batched::<true>(&delta, &f_rad, &mut uw, &mut out[..n]);
+                    let avx = crate::cpu::Avx::detect().expect("checked above");
+                    law.loads_warm_batched(avx, &delta, &f_rad, &mut uw, &mut out[..n]);
                 } else {
-                    law.loads_warm_batched::<false>(&delta, &f_rad, &mut uw, &mut out[..n]);
+                    law.loads_warm_batched(Portable, &delta, &f_rad, &mut uw, &mut out[..n]);
                 }
                 for l in 0..n {
                     let (a, b) = (scalar[l], out[l]);
