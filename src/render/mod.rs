@@ -5,6 +5,7 @@
 
 pub mod doc;
 pub mod escape;
+pub mod junit;
 pub mod number;
 
 pub use doc::{with_inline_code, Align, Block, Doc, Span, Table};

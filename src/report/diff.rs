@@ -14,6 +14,7 @@
 
 use super::model::{BearingReport, Report};
 use crate::error::{Error, InputError};
+use crate::render::junit::{CaseResult, TestCase, TestSuite, TestSuites};
 use serde::Serialize;
 use std::path::Path;
 
@@ -487,14 +488,6 @@ pub fn json(d: &ReportDiff) -> String {
     s
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-        .replace('\'', "&apos;")
-}
-
 /// JUnit XML: one test case per `l10_km` figure (bearing and row), a failure when its drop
 /// exceeds `--max-l10-drop-pct`.
 pub fn junit(d: &ReportDiff) -> String {
@@ -509,40 +502,39 @@ pub fn junit(d: &ReportDiff) -> String {
             cases.push((target, f, fail));
         }
     }
-    let failures = d.failures.len();
-    let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    x.push_str(&format!(
-        "<testsuites name=\"axlelife diff\" tests=\"{}\" failures=\"{failures}\" errors=\"0\">\n",
-        cases.len()
-    ));
-    x.push_str(&format!(
-        "  <testsuite name=\"diff.{}\" tests=\"{}\" failures=\"{failures}\" errors=\"0\">\n",
-        esc(&d.new.route),
-        cases.len()
-    ));
-    for (target, f, fail) in cases {
-        x.push_str(&format!(
-            "    <testcase classname=\"diff.{}\" name=\"l10_km drop @ {}\">\n",
-            esc(&d.new.route),
-            esc(&target)
-        ));
-        let msg = format!(
-            "l10_km {} km → {} km ({})",
-            num(f.base),
-            num(f.new),
-            pct(f.change_pct)
-        );
-        match fail {
-            Some(fl) => x.push_str(&format!(
-                "      <failure message=\"{}\">drop {:.2} % exceeds --max-l10-drop-pct {}</failure>\n",
-                esc(&msg),
-                fl.drop_pct,
-                fl.max_drop_pct
-            )),
-            None => x.push_str(&format!("      <system-out>{}</system-out>\n", esc(&msg))),
-        }
-        x.push_str("    </testcase>\n");
+    let classname = format!("diff.{}", d.new.route);
+    let cases = cases
+        .into_iter()
+        .map(|(target, f, fail)| {
+            let msg = format!(
+                "l10_km {} km → {} km ({})",
+                num(f.base),
+                num(f.new),
+                pct(f.change_pct)
+            );
+            TestCase {
+                classname: classname.clone(),
+                name: format!("l10_km drop @ {target}"),
+                result: match fail {
+                    Some(fl) => CaseResult::Failure {
+                        message: msg,
+                        text: format!(
+                            "drop {:.2} % exceeds --max-l10-drop-pct {}",
+                            fl.drop_pct, fl.max_drop_pct
+                        ),
+                    },
+                    None => CaseResult::PassWithOutput(msg),
+                },
+            }
+        })
+        .collect();
+    TestSuites {
+        name: "axlelife diff".into(),
+        suites: vec![TestSuite {
+            name: classname,
+            properties: Vec::new(),
+            cases,
+        }],
     }
-    x.push_str("  </testsuite>\n</testsuites>\n");
-    x
+    .to_xml()
 }

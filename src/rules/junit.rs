@@ -5,7 +5,7 @@
 
 use super::evaluate::{Check, Outcome, Verdict};
 use crate::error::Error;
-use crate::render::esc_xml as esc;
+use crate::render::junit::{CaseResult, TestCase, TestSuite, TestSuites};
 use crate::render::num;
 use std::path::Path;
 
@@ -44,71 +44,46 @@ pub fn junit_xml_routes(outcomes: &[Outcome]) -> String {
 }
 
 fn document(suites: &[(String, &Outcome)]) -> String {
-    let (checks, failed) = suites.iter().fold((0, 0), |(c, f), (_, o)| {
-        let s = o.summary();
-        (c + s.checks, f + s.failed)
-    });
-    let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    x.push_str(&format!(
-        "<testsuites name=\"axlelife check\" tests=\"{checks}\" failures=\"{failed}\" errors=\"0\">\n"
-    ));
-    for (name, o) in suites {
-        suite(&mut x, &esc(name), o);
+    TestSuites {
+        name: "axlelife check".into(),
+        suites: suites.iter().map(|(name, o)| suite(name, o)).collect(),
     }
-    x.push_str("</testsuites>\n");
-    x
+    .to_xml()
 }
 
-fn suite(x: &mut String, suite: &str, o: &Outcome) {
-    let s = o.summary();
-    x.push_str(&format!(
-        "  <testsuite name=\"{suite}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"0\" time=\"0\">\n",
-        s.checks, s.failed
-    ));
-    x.push_str("    <properties>\n");
-    for (k, v) in [("rules_file", &o.rules_file), ("route", &o.route)] {
-        x.push_str(&format!(
-            "      <property name=\"{k}\" value=\"{}\"/>\n",
-            esc(v)
-        ));
+fn suite(name: &str, o: &Outcome) -> TestSuite {
+    let cases = o
+        .checks
+        .iter()
+        .map(|c| {
+            let detail = format!("{}\nsource: {}", c.description, c.source);
+            TestCase {
+                classname: format!("{name}.{}", c.rule_id),
+                name: format!("{} @ {}", c.rule_id, c.scope_label()),
+                result: match c.verdict {
+                    Verdict::Pass => CaseResult::Pass,
+                    Verdict::Fail => CaseResult::Failure {
+                        message: message(c),
+                        text: detail,
+                    },
+                    Verdict::Warn => {
+                        CaseResult::PassWithOutput(format!("warning: {}\n{detail}", message(c)))
+                    }
+                },
+            }
+        })
+        .collect();
+    TestSuite {
+        name: name.to_string(),
+        properties: vec![
+            ("rules_file".into(), o.rules_file.clone()),
+            ("route".into(), o.route.clone()),
+        ],
+        cases,
     }
-    x.push_str("    </properties>\n");
-    for c in &o.checks {
-        let open = format!(
-            "    <testcase classname=\"{suite}.{}\" name=\"{} @ {}\" time=\"0\"",
-            esc(&c.rule_id),
-            esc(&c.rule_id),
-            esc(&c.scope_label())
-        );
-        let detail = format!("{}\nsource: {}", c.description, c.source);
-        match c.verdict {
-            Verdict::Pass => x.push_str(&format!("{open}/>\n")),
-            Verdict::Fail => x.push_str(&format!(
-                "{open}>\n      <failure type=\"error\" message=\"{}\">{}</failure>\n    </testcase>\n",
-                esc(&message(c)),
-                esc(&detail)
-            )),
-            Verdict::Warn => x.push_str(&format!(
-                "{open}>\n      <system-out>warning: {}&#10;{}</system-out>\n    </testcase>\n",
-                esc(&message(c)),
-                esc(&detail)
-            )),
-        }
-    }
-    x.push_str("  </testsuite>\n");
 }
 
 /// Write the JUnit file atomically.
 pub fn write_junit(o: &Outcome, path: &Path) -> Result<(), Error> {
     crate::report_io::write_atomic(path, junit_xml(o).as_bytes())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn escapes_markup() {
-        assert_eq!(esc("a<b & \"c\"\n"), "a&lt;b &amp; &quot;c&quot;&#10;");
-    }
 }
