@@ -67,7 +67,15 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ),
     (
         "plan",
-        &["error", "life", "report", "report_io", "route", "rules"],
+        &[
+            "error",
+            "life",
+            "render",
+            "report",
+            "report_io",
+            "route",
+            "rules",
+        ],
     ),
     (
         "cli",

@@ -12,6 +12,7 @@
 //!
 //! Progress, notes and warnings go to stderr in every format, so stdout holds only the result.
 
+use crate::render::{esc_md_cell, Align, Span, Table};
 use serde::Serialize;
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -125,10 +126,14 @@ fn section(s: &mut String, level: usize, title: &str, v: &Value) {
         Value::Object(m) => {
             let scalars: Vec<(&String, &Value)> = m.iter().filter(|(_, x)| is_cell(x)).collect();
             if !scalars.is_empty() {
-                s.push_str("| field | value |\n|---|---|\n");
+                let mut t = Table::new(&[("field", Align::Left), ("value", Align::Left)]);
                 for (k, x) in scalars {
-                    let _ = writeln!(s, "| {} | {} |", esc(k), cell(x));
+                    t.row(vec![
+                        vec![Span::plain(k.as_str())],
+                        vec![Span::plain(cell(x))],
+                    ]);
                 }
+                s.push_str(&t.markdown());
                 s.push('\n');
             }
             for (k, x) in m.iter().filter(|(_, x)| !is_cell(x)) {
@@ -157,7 +162,7 @@ fn is_cell(v: &Value) -> bool {
 fn table(s: &mut String, level: usize, items: &[Value]) {
     if items.iter().any(|x| !x.is_object()) {
         for x in items {
-            let _ = writeln!(s, "- {}", cell_or_json(x));
+            let _ = writeln!(s, "- {}", esc_md_cell(&cell_or_json(x)));
         }
         s.push('\n');
         return;
@@ -192,23 +197,22 @@ fn table(s: &mut String, level: usize, items: &[Value]) {
         s.push_str("(none)\n\n");
         return;
     }
-    let _ = writeln!(
-        s,
-        "| {} |",
-        cols.iter().map(|c| esc(c)).collect::<Vec<_>>().join(" | ")
-    );
-    let _ = writeln!(s, "|{}", "---|".repeat(cols.len()));
+    let cols_aligned: Vec<(&str, Align)> = cols.iter().map(|c| (c.as_str(), Align::Left)).collect();
+    let mut t = Table::new(&cols_aligned);
     for r in &rows {
-        let cells: Vec<String> = cols
-            .iter()
-            .map(|c| {
-                r.iter()
-                    .find(|(k, _)| k == c)
-                    .map_or(String::new(), |(_, x)| cell_or_json(x))
-            })
-            .collect();
-        let _ = writeln!(s, "| {} |", cells.join(" | "));
+        t.row(
+            cols.iter()
+                .map(|c| {
+                    let text = r
+                        .iter()
+                        .find(|(k, _)| k == c)
+                        .map_or(String::new(), |(_, x)| cell_or_json(x));
+                    vec![Span::plain(text)]
+                })
+                .collect(),
+        );
     }
+    s.push_str(&t.markdown());
     s.push('\n');
 }
 
@@ -232,7 +236,7 @@ fn cell_or_json(v: &Value) -> String {
     if is_cell(v) {
         cell(v)
     } else {
-        esc(&v.to_string())
+        v.to_string()
     }
 }
 
@@ -246,15 +250,10 @@ fn cell(v: &Value) -> String {
             (_, _, Some(f)) => human(f),
             _ => n.to_string(),
         },
-        Value::String(t) => esc(t),
+        Value::String(t) => t.clone(),
         Value::Array(a) => a.iter().map(cell).collect::<Vec<_>>().join(", "),
         Value::Object(_) => String::new(),
     }
-}
-
-/// A table cell's text: `|` escaped, line breaks as spaces.
-fn esc(t: &str) -> String {
-    t.replace('|', "\\|").replace(['\n', '\r'], " ")
 }
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 //! `plan.csv` / `plan.parquet` table. All deterministic apart from the timing line.
 
 use super::Plan;
+use crate::render::{Align, Span, Table as RenderTable};
 use crate::report::html::esc;
 use crate::report::plot::{self, Axis, Line, Mark, Ref, Scale, Stroke};
 use crate::report::tables::Table;
@@ -59,55 +60,9 @@ pub fn markdown(p: &Plan) -> String {
         p.intervals.len(),
         p.polygon_grid_km
     );
-    let _ = writeln!(
-        s,
-        "| interval km | passes | worst bearing | worst L10 km | L10 years | ISO 281 L10 km | replacement km | replacement years | damage / cycle | wheel off the rail, % (distance-weighted) | failed rules | warnings |"
-    );
-    let _ = writeln!(
-        s,
-        "|---:|:---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|"
-    );
-    for r in &p.intervals {
-        let _ = writeln!(
-            s,
-            "| {:.0} | {} | {} | {} | {:.1} | {} | {} | {:.1} | {:.3e} | {} | {} | {} |",
-            r.interval_km,
-            if r.passes { "yes" } else { "**no**" },
-            r.worst_bearing,
-            e3(r.worst_l10_km),
-            r.worst_l10_years,
-            e3(r.worst_l10_iso281_km),
-            e3(r.replacement_km),
-            r.replacement_years,
-            r.worst_damage_per_reprofiling_cycle,
-            r.mean_wheel_contact_loss_pct
-                .map_or("–".into(), |v| format!("{v:.2}")),
-            r.failed_rules.join(", "),
-            r.warning_rules.join(", ")
-        );
-    }
+    s.push_str(&interval_table(p).markdown());
     let _ = writeln!(s, "\n## Rule margins (smallest over each rule's scopes)\n");
-    let ids: Vec<&str> = p
-        .intervals
-        .first()
-        .map(|r| r.rules.iter().map(|x| x.rule_id.as_str()).collect())
-        .unwrap_or_default();
-    let _ = writeln!(s, "| interval km | {} |", ids.join(" | "));
-    let _ = writeln!(s, "|---:|{}", "---:|".repeat(ids.len()));
-    for r in &p.intervals {
-        let cells: Vec<String> = r
-            .rules
-            .iter()
-            .map(|x| {
-                let m = margin(x.margin_pct);
-                match x.verdict {
-                    crate::rules::Verdict::Pass => m,
-                    v => format!("{m} ({})", v.as_str()),
-                }
-            })
-            .collect();
-        let _ = writeln!(s, "| {:.0} | {} |", r.interval_km, cells.join(" | "));
-    }
+    s.push_str(&margin_table(p).markdown());
     let _ = writeln!(s, "\n## Polygon states over the cycle\n");
     for r in &p.intervals {
         let states: Vec<String> = r
@@ -247,28 +202,7 @@ pub fn html(p: &Plan) -> String {
         )
         .html("plot-margins")
     );
-    let _ = write!(
-        body,
-        "<h2>Intervals</h2><table><tr><th>interval km</th><th>passes</th><th>worst bearing</th><th>worst L10 km</th><th>replacement km</th><th>replacement years</th><th>damage / cycle</th><th>wheel off the rail, % (distance-weighted)</th><th>failed rules</th><th>warnings</th></tr>"
-    );
-    for r in &p.intervals {
-        let _ = write!(
-            body,
-            "<tr><td>{:.0}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.3e}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            r.interval_km,
-            if r.passes { "yes" } else { "<b>no</b>" },
-            esc(&r.worst_bearing),
-            e3(r.worst_l10_km),
-            e3(r.replacement_km),
-            r.replacement_years,
-            r.worst_damage_per_reprofiling_cycle,
-            r.mean_wheel_contact_loss_pct
-                .map_or("–".into(), |v| format!("{v:.2}")),
-            esc(&r.failed_rules.join(", ")),
-            esc(&r.warning_rules.join(", "))
-        );
-    }
-    body.push_str("</table>");
+    let _ = write!(body, "<h2>Intervals</h2>{}", interval_table(p).html());
     let _ = write!(body, "<p>Quadrature: {}</p>", esc(&p.quadrature));
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>axlelife plan: {}</title><style>{}</style></head><body>{}</body></html>\n",
@@ -276,6 +210,81 @@ pub fn html(p: &Plan) -> String {
         crate::report::html::STYLE,
         body
     )
+}
+
+fn cell(s: impl Into<String>) -> Vec<Span> {
+    vec![Span::plain(s)]
+}
+
+/// One row per interval: verdict, worst bearing and its lives, the replacement point, damage,
+/// wheel unloading and the rules that fail or warn.
+fn interval_table(p: &Plan) -> RenderTable {
+    let right = Align::Right;
+    let mut t = RenderTable::new(&[
+        ("interval km", right),
+        ("passes", Align::Left),
+        ("worst bearing", Align::Left),
+        ("worst L10 km", right),
+        ("L10 years", right),
+        ("ISO 281 L10 km", right),
+        ("replacement km", right),
+        ("replacement years", right),
+        ("damage / cycle", right),
+        ("wheel off the rail, % (distance-weighted)", right),
+        ("failed rules", Align::Left),
+        ("warnings", Align::Left),
+    ]);
+    for r in &p.intervals {
+        t.row(vec![
+            cell(format!("{:.0}", r.interval_km)),
+            if r.passes {
+                cell("yes")
+            } else {
+                vec![Span::strong("no")]
+            },
+            cell(r.worst_bearing.as_str()),
+            cell(e3(r.worst_l10_km)),
+            cell(format!("{:.1}", r.worst_l10_years)),
+            cell(e3(r.worst_l10_iso281_km)),
+            cell(e3(r.replacement_km)),
+            cell(format!("{:.1}", r.replacement_years)),
+            cell(format!("{:.3e}", r.worst_damage_per_reprofiling_cycle)),
+            cell(
+                r.mean_wheel_contact_loss_pct
+                    .map_or("–".into(), |v| format!("{v:.2}")),
+            ),
+            cell(r.failed_rules.join(", ")),
+            cell(r.warning_rules.join(", ")),
+        ]);
+    }
+    t
+}
+
+/// Per interval, each rule's smallest margin over its scopes, % (with the verdict when not a
+/// pass).
+fn margin_table(p: &Plan) -> RenderTable {
+    let ids: Vec<&str> = p
+        .intervals
+        .first()
+        .map(|r| r.rules.iter().map(|x| x.rule_id.as_str()).collect())
+        .unwrap_or_default();
+    let cols: Vec<(&str, Align)> = std::iter::once("interval km")
+        .chain(ids.iter().copied())
+        .map(|c| (c, Align::Right))
+        .collect();
+    let mut t = RenderTable::new(&cols);
+    for r in &p.intervals {
+        let mut row = vec![cell(format!("{:.0}", r.interval_km))];
+        row.extend(r.rules.iter().map(|x| {
+            let m = margin(x.margin_pct);
+            cell(match x.verdict {
+                crate::rules::Verdict::Pass => m,
+                v => format!("{m} ({})", v.as_str()),
+            })
+        }));
+        t.row(row);
+    }
+    t
 }
 
 /// One row per interval: lives, replacement point, verdict, and each rule's margin.

@@ -63,27 +63,11 @@ pub fn render(r: &Report) -> String {
     }
     body.push_str(&super::signoff::html(r));
     body.push_str(&plots(r));
-    // Table.
-    body.push_str("<h2>Life per bearing</h2><table><tr><th>bearing</th><th>L10 km</th><th>L10 years</th><th>L_nm km</th><th>rainflow L10 km</th><th>ISO 281 L10 km</th><th>P_eq kN</th><th>peak outer load kN</th><th>peak stress MPa</th><th>S0</th><th>damage with a wheel off the rail %</th></tr>");
-    for b in &r.bearings {
-        let _ = write!(
-            body,
-            "<tr><td>{}</td><td>{:.4e}</td><td>{:.2}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.4e}</td><td>{:.2}</td><td>{:.2}</td><td>{:.0}</td><td>{:.2}</td><td>{}</td></tr>",
-            esc(&b.id),
-            b.l10_km,
-            b.l10_years,
-            b.lnm_km,
-            b.l10_rainflow_km,
-            b.l10_iso281_km,
-            b.p_eq_n / 1e3,
-            b.peak_outer_contact_load_n / 1e3,
-            b.peak_contact_stress_mpa,
-            b.static_safety_s0,
-            b.contact_loss_damage_share_pct
-                .map_or("–".into(), |x| format!("{x:.1}"))
-        );
-    }
-    body.push_str("</table>");
+    let _ = write!(
+        body,
+        "<h2>Life per bearing</h2>{}",
+        super::sections::bearing_table(r).html()
+    );
     let _ = write!(
         body,
         "<p><small>{}</small></p><p><small>Input digest {}, axlelife {}. Timing (varies between runs): {:.1} s wall, {} conditions simulated, {} from the cache.</small></p>",
@@ -411,111 +395,20 @@ fn damage_share_plots(w: &super::BearingReport) -> String {
     body
 }
 
-/// The tail fits of a bearing's rows: parameters, bound and the threshold diagnostic.
+/// The tail fits of a bearing's rows (see [`super::sections::tail_section`]), with each row's
+/// threshold candidates folded away.
 fn tail_section(w: &super::BearingReport) -> String {
-    let mut s = String::new();
-    let fits: Vec<(u32, &super::TailFit)> = w
-        .rows
-        .iter()
-        .filter_map(|r| r.tail_fit.as_ref().map(|t| (r.row, t)))
-        .collect();
-    if fits.is_empty() {
-        return s;
-    }
-    s.push_str(
-        "<h3>Tail fit (generalised Pareto) and its diagnostics</h3><table><tr><th>row</th>\
-         <th>threshold kN</th><th>bulk edge kN</th><th>threshold stable</th><th>excesses</th>\
-         <th>ξ</th><th>σ kN</th><th>once in the design life kN</th><th>tail tabulated to kN</th>\
-         <th>bound kN</th><th>cycles above the bound</th><th>extrapolation × record</th></tr>",
-    );
-    for (row, t) in &fits {
-        let _ = write!(
-            s,
-            "<tr><td>{row}</td><td>{:.2}</td><td>{:.2}</td><td>{}</td><td>{:.0}</td><td>{:.3}</td>\
-             <td>{:.2}</td><td>{:.1}</td><td>{:.1}</td><td>{:.1}</td><td>{:.3e}</td><td>{:.3e}</td></tr>",
-            t.threshold_n / 1e3,
-            t.bulk_upper_n / 1e3,
-            if t.threshold_method.is_empty() {
-                "–"
-            } else if t.threshold_stable {
-                "yes"
-            } else {
-                "<b>no</b>"
-            },
-            t.excesses,
-            t.xi,
-            t.sigma_n / 1e3,
-            t.level_once_in_design_life_n / 1e3,
-            t.tail_end_n / 1e3,
-            t.bound_n / 1e3,
-            t.cycles_above_bound_design_life,
-            t.extrapolation_factor
-        );
-    }
-    s.push_str("</table>");
-    let t0 = fits[0].1;
-    if t0.threshold_method.is_empty() {
-        s.push_str(
-            "<p><b>This report was made before the tail diagnostics existed</b>: its tail starts at \
-             the level exceeded by 10 % of the cycles and is not bounded; regenerate it.</p>",
-        );
-        return s;
-    }
-    let _ = write!(
-        s,
-        "<p>Threshold: {}. Bound: {} ({:.1} kN). The tail is tabulated above the largest counted \
-         peak up to the level reached once in the design life, never above the bound; its band is \
-         the {} % confidence of the level from the fit's σ, ξ (sampling of the simulated record \
-         only, not the model).</p>",
-        esc(&t0.threshold_method),
-        esc(&t0.bound_basis),
-        t0.bound_n / 1e3,
-        t0.confidence_pct
-    );
-    for (row, t) in &fits {
-        if t.cycles_above_bound_design_life > 1.0 {
-            let _ = write!(
-                s,
-                "<p><b>Row {row}: the fitted tail puts {:.3e} cycles above the bound in the design \
-                 life</b> — a load the bearing cannot carry statically; the tail is cut at the bound \
-                 and the extrapolation is not credible there.</p>",
-                t.cycles_above_bound_design_life
-            );
-        }
-        if !t.threshold_stable {
-            let _ = write!(
-                s,
-                "<p><b>Row {row}: no candidate threshold passed the stability test</b>; the highest \
-                 fitted one is used. Treat the tail as indicative.</p>"
-            );
+    let mut s = super::sections::tail_section(w).html();
+    for (row, t) in super::sections::tail_fits(w) {
+        if t.threshold_method.is_empty() {
+            break;
         }
         let _ = write!(
             s,
             "<details><summary>Row {row}: threshold candidates (mean excess and parameter \
-             stability)</summary><table><tr><th>threshold kN</th><th>cycles above %</th>\
-             <th>excesses</th><th>mean excess kN</th><th>ξ</th><th>SE ξ</th><th>σ* = σ − ξu kN</th>\
-             <th></th></tr>"
+             stability)</summary>{}</details>",
+            super::sections::threshold_candidates_table(t).html()
         );
-        for c in &t.candidates {
-            let _ = write!(
-                s,
-                "<tr><td>{:.2}</td><td>{:.3}</td><td>{:.0}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td>\
-                 <td>{:.3}</td><td>{}</td></tr>",
-                c.threshold_n / 1e3,
-                c.exceeded_pct,
-                c.excesses,
-                c.mean_excess_n / 1e3,
-                c.xi,
-                c.xi_se.map_or("–".into(), |v| format!("{v:.3}")),
-                c.sigma_star_n / 1e3,
-                if c.threshold_n == t.threshold_n {
-                    "chosen"
-                } else {
-                    ""
-                }
-            );
-        }
-        s.push_str("</table></details>");
     }
     s
 }

@@ -18,6 +18,7 @@ pub mod html;
 pub mod markdown;
 mod numerical;
 pub mod plot;
+pub mod sections;
 pub mod signoff;
 pub mod tables;
 pub mod verify;
