@@ -1,4 +1,4 @@
-# CRTS II ballastless slab track with CHN60 rail (formulas.md §8; Zhai's vehicle–track coupled
+# CRTS II ballastless slab track with CHN60 rail (docs/references.md §8; Zhai's vehicle–track coupled
 # dynamics parameters). Support values are per fastener (per support per rail).
 name: crts2-slab
 description: CRTS II slab track, CHN60 rail, WJ-8 type fasteners at 0.65 m.
@@ -25,7 +25,7 @@ fastener:
   spacing_m: 0.65
   vertical: {stiffness_n_per_m: 6.0e7, damping_n_s_per_m: 4.77e4}
   # UNVERIFIED: lateral fastener values were not found in a public source; 30 MN/m and
-  # 50 kN·s/m sit in the 20–40 MN/m range quoted in the literature (formulas.md §8).
+  # 50 kN·s/m sit in the 20–40 MN/m range quoted in the literature (docs/references.md §8).
   lateral: {stiffness_n_per_m: 3.0e7, damping_n_s_per_m: 5.0e4}
 foundation:
   type: slab

@@ -69,5 +69,5 @@ wheel_rail:
   flange_clearance_mm: 8          # lateral play to flange contact
   flange_stiffness_n_per_m: 1.5e7 # stiff spring for flange contact (Zhai)
   friction_coefficient: 0.3
-  # null: G from Zhai's worn-tread formula at the wheel radius (formulas.md §8).
+  # null: G from Zhai's worn-tread formula at the wheel radius (docs/references.md §8).
   hertz_constant_m_per_n_2_3: null

@@ -243,18 +243,19 @@ pub fn threshold_candidates_table(t: &TailFit) -> Table {
 
 /// Every simulated condition with its weight, damage rate, wheel–rail figures and flags.
 pub fn conditions_table(r: &Report) -> Table {
-    let mut t = columns(&[
-        "id",
-        "segment",
-        "load",
-        "polygon km",
-        "amplitude mm",
-        "speed km/h",
-        "weight km",
-        "max damage per km",
-        "min wheel load kN",
-        "contact loss %",
-        "validity flags",
+    let (left, right) = (Align::Left, Align::Right);
+    let mut t = Table::new(&[
+        ("id", left),
+        ("segment", left),
+        ("load", left),
+        ("polygon km", right),
+        ("amplitude mm", right),
+        ("speed km/h", right),
+        ("weight km", right),
+        ("max damage per km", right),
+        ("min wheel load kN", right),
+        ("contact loss %", right),
+        ("validity flags", left),
     ]);
     for c in &r.conditions {
         let joints = if c.dipped_joint_spacing_m.is_some() {

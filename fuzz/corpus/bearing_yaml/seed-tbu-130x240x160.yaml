@@ -14,7 +14,7 @@ roller_mean_diameter_mm: 26.5     # Table 2: average diameter of roller
 # DEFAULT: effective length. Each row occupies about half the 160 mm width less the cup flanges,
 # seals and spacer; 52 mm overall roller length minus 2 x 2 mm edge relief (crowning/chamfer).
 roller_effective_length_mm: 48
-# DEFAULT: pitch diameter = (bore + outer diameter)/2 = 185 mm, the usual estimate (formulas.md §1).
+# DEFAULT: pitch diameter = (bore + outer diameter)/2 = 185 mm, the usual estimate (docs/references.md §1).
 pitch_diameter_mm: 185
 contact_angle_outer_deg: 11.666667   # Table 2: 11°40'
 contact_angle_inner_deg: 10.0        # Table 2

@@ -1,5 +1,5 @@
 # Ballasted track with CHN60 rail and concrete sleepers: Zhai, Wang & Lin (2004), "Modelling and
-# experiment of railway ballast vibrations", J. Sound Vib. 270 (formulas.md §8).
+# experiment of railway ballast vibrations", J. Sound Vib. 270 (docs/references.md §8).
 # Support values are per rail seat (per support per rail).
 name: ballasted-zhai2004
 description: Ballasted track, CHN60 rail, concrete sleepers at 0.60 m (Zhai et al. 2004).
