@@ -266,8 +266,9 @@ fn write_sweep_plan(
         from_cache: sw.conditions.len(),
         ..Default::default()
     };
-    let plan =
-        super::plan::build_plan(inputs, &sw, iv, set, &by_id, &stats, s.threads, start, None)?;
+    let plan = crate::plan::build::build_plan(
+        inputs, &sw, iv, set, &by_id, &stats, s.threads, start, None,
+    )?;
     let plan_dir = s.out.join(format!("{}-plan", r.name));
     if s.json() {
         crate::plan::render::write_all(&plan, &plan_dir)?;

@@ -10,6 +10,7 @@
 //! `plan.json` (this module's [`Plan`]) is a contract with users' scripts: fields are added, not
 //! renamed; `schema_version` is bumped otherwise. Run-dependent fields live under `timing`.
 
+pub mod build;
 pub mod render;
 
 use crate::error::Error;
