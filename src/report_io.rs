@@ -32,10 +32,48 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
         .in_file(path)
         .into());
     }
+    if let Some(kind) = not_a_regular_file(path) {
+        return Err(crate::InputError::new(format!(
+            "is {kind}; an output is written to a new path or over a regular file, never over \
+             anything else"
+        ))
+        .in_file(path)
+        .into());
+    }
     write().map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         Error::io(path, e)
     })
+}
+
+/// What `path` is when it exists and is not a regular file (a device node, FIFO, socket or
+/// symbolic link), as words for a message; `None` for a regular file, a directory (refused
+/// separately) or a new path. The atomic write renames a temporary file over the path, which
+/// would replace such a node (as root, `--junit /dev/null` would delete the system's
+/// `/dev/null`), so outputs never go there.
+pub fn not_a_regular_file(path: &Path) -> Option<&'static str> {
+    let m = std::fs::symlink_metadata(path).ok()?;
+    let t = m.file_type();
+    if t.is_file() || t.is_dir() {
+        return None;
+    }
+    if t.is_symlink() {
+        return Some("a symbolic link (write to the file it points to instead)");
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return Some("a FIFO (named pipe)");
+        }
+        if t.is_socket() {
+            return Some("a socket");
+        }
+        if t.is_block_device() || t.is_char_device() {
+            return Some("a device node");
+        }
+    }
+    Some("not a regular file")
 }
 
 /// Check before any work that `path` can be written as an output file: not a directory, in a
@@ -51,6 +89,12 @@ pub fn check_output_file(path: &Path, flag: &str) -> crate::Result<()> {
         return Err(err(
             "is a directory; give a file name for the output (e.g. DIR/result.csv)".into(),
         ));
+    }
+    if let Some(kind) = not_a_regular_file(path) {
+        return Err(err(format!(
+            "is {kind}; an output is written to a new path or over a regular file (the output \
+             replaces the file at that path, so a device, FIFO, socket or link is refused)"
+        )));
     }
     let parent = path
         .parent()

@@ -27,6 +27,9 @@ pub struct CheckArgs {
 }
 
 pub fn run(a: CheckArgs) -> crate::Result<u8> {
+    if let Some(p) = &a.junit {
+        crate::report_io::check_output_file(p, "--junit")?;
+    }
     let set = rules::load(&a.rules)?;
     let report = rules::read_report(&a.report)?;
     if !crate::report::verify::is_sealed(&report) {

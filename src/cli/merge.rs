@@ -73,6 +73,9 @@ impl Setup {
             .as_ref()
             .map(|p| super::run_conditions::absolute(p))
             .transpose()?;
+        if let Some(p) = &junit {
+            crate::report_io::check_output_file(p, "--junit")?;
+        }
         if !store.is_dir() {
             return Err(Error::Input(vec![crate::error::InputError::new(format!(
                 "--store {}: no such directory",

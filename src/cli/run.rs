@@ -130,6 +130,9 @@ pub(crate) fn threads_or_cores(threads: Option<usize>) -> crate::Result<usize> {
 }
 
 pub fn run(a: RunArgs) -> crate::Result<u8> {
+    if let Some(p) = &a.junit {
+        crate::report_io::check_output_file(p, "--junit")?;
+    }
     let start = Instant::now();
     let threads = threads_or_cores(a.exec.threads)?;
     // Rules first: a bad rule file stops before anything is simulated.

@@ -355,6 +355,9 @@ pub fn plot_svg(r: &WheelSpectrumReport) -> String {
 }
 
 pub fn run(a: WheelArgs) -> crate::Result<u8> {
+    if let Some(p) = &a.plot {
+        crate::report_io::check_output_file(p, "--plot")?;
+    }
     if let Some(d) = a.wheel_diameter_mm {
         let (lo, hi) = mw::DIAMETER_RANGE_MM;
         if !(d.is_finite() && (lo..=hi).contains(&d)) {
