@@ -133,16 +133,63 @@ fn default_sigpipe() {
     }
 }
 
-/// Entry point of the binary.
+/// The standard library's panic message when `print!`/`eprint!` cannot write (a full disk, a
+/// closed or broken stream): such a panic is an output error, reported as exit 2.
+const PRINT_FAILURE: &str = "failed printing to std";
+
+/// Entry point of the binary. A failed write to stdout or stderr (`> /dev/full`, a full disk)
+/// ends with exit 2 and one line on stderr when stderr can take it, never with a panic; output
+/// still buffered at the end is flushed and its failure reported the same way.
 pub fn main() -> ExitCode {
+    use std::io::Write;
     #[cfg(unix)]
     default_sigpipe();
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let p = info.payload();
+        let msg = p
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| p.downcast_ref::<&str>().copied());
+        if !msg.is_some_and(|m| m.starts_with(PRINT_FAILURE)) {
+            default_hook(info);
+        }
+    }));
+    let code = match std::panic::catch_unwind(run_cli) {
+        Ok(code) => code,
+        Err(payload) => {
+            let msg = payload
+                .downcast_ref::<String>()
+                .map(String::as_str)
+                .or_else(|| payload.downcast_ref::<&str>().copied())
+                .unwrap_or("");
+            if !msg.starts_with(PRINT_FAILURE) {
+                std::panic::resume_unwind(payload);
+            }
+            let _ = writeln!(std::io::stderr(), "error: {msg}");
+            return ExitCode::from(EXIT_ERROR);
+        }
+    };
+    if let Err(e) = std::io::stdout().flush() {
+        let _ = writeln!(std::io::stderr(), "error: writing to stdout: {e}");
+        return ExitCode::from(EXIT_ERROR);
+    }
+    ExitCode::from(code)
+}
+
+/// Parse the command line and run the command; the exit code.
+fn run_cli() -> u8 {
+    use std::io::Write;
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            // clap prints help/version to stdout with exit 0 and usage errors to stderr with 2.
-            let _ = e.print();
-            return ExitCode::from(if e.use_stderr() { EXIT_ERROR } else { EXIT_OK });
+            // clap prints help/version to stdout with exit 0 and usage errors to stderr with 2;
+            // a failed print is exit 2.
+            if let Err(io) = e.print() {
+                let _ = writeln!(std::io::stderr(), "error: writing the message: {io}");
+                return EXIT_ERROR;
+            }
+            return if e.use_stderr() { EXIT_ERROR } else { EXIT_OK };
         }
     };
     let result = match cli.command {
@@ -168,8 +215,13 @@ pub fn main() -> ExitCode {
         Command::Completions(a) => {
             use clap::CommandFactory;
             let mut cmd = Cli::command();
-            clap_complete::generate(a.shell, &mut cmd, "axlelife", &mut std::io::stdout());
-            Ok(EXIT_OK)
+            // Into memory first: clap_complete panics when its writer fails.
+            let mut out = Vec::new();
+            clap_complete::generate(a.shell, &mut cmd, "axlelife", &mut out);
+            std::io::stdout()
+                .write_all(&out)
+                .map_err(|e| crate::Error::Other(format!("stdout: {e}")))
+                .map(|()| EXIT_OK)
         }
         Command::Man => {
             use clap::CommandFactory;
@@ -187,10 +239,10 @@ pub fn main() -> ExitCode {
         }
     };
     match result {
-        Ok(code) => ExitCode::from(code),
+        Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(EXIT_ERROR)
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+            EXIT_ERROR
         }
     }
 }
