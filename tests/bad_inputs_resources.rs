@@ -145,6 +145,13 @@ fn a_cache_entry_that_is_not_a_regular_file_is_skipped_and_reported() {
         "{}",
         r.stderr
     );
+    // The FIFO is not ours to replace: it is left as it was, and the result is not cached.
+    use std::os::unix::fs::FileTypeExt;
+    let entry = cache.join(format!("{id}.json"));
+    assert!(std::fs::symlink_metadata(&entry)
+        .unwrap()
+        .file_type()
+        .is_fifo());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -517,6 +524,17 @@ fn incomplete_inconsistent_or_edited_reports_are_refused() {
     // Timing may differ (it is excluded from the digest).
     let r = check(dir, &edit(&|v| v["timing"]["wall_time_s"] = 123.0.into()));
     assert_ne!(r.code, 2, "{}", r.stderr);
+    // A current report whose seal (digest and coverage) was removed is refused.
+    check(
+        dir,
+        &edit(&|v| {
+            v["tool"]["model_revision"] = axlelife::provenance::MODEL_REVISION.into();
+            let m = v.as_object_mut().unwrap();
+            m.remove("content_digest");
+            m.remove("coverage");
+        }),
+    )
+    .bad_input(&["content_digest", "both were removed"]);
     // An unsealed (older) report is read with a note.
     let old = serde_json::to_string_pretty(&axlelife::report::fixture::sample_report()).unwrap();
     let r = check(dir, &old);

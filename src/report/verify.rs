@@ -121,9 +121,23 @@ fn check_digest(r: &Report, fail: &mut Fail) {
             "the report has a `coverage` block but no content digest: the digest was removed"
                 .into(),
         ),
+        (None, None) if r.tool.model_revision >= FIRST_SEALED_REVISION => fail(
+            "content_digest".into(),
+            "(absent)".into(),
+            format!(
+                "a report of simulation-model revision {} has no content digest and no \
+                 coverage: every build since revision {FIRST_SEALED_REVISION} seals its reports, \
+                 so both were removed; regenerate the report with `axlelife run`",
+                r.tool.model_revision
+            ),
+        ),
         (None, None) => {}
     }
 }
+
+/// The first simulation-model revision whose every build seals its reports (coverage and
+/// content digest); an unsealed report is accepted (with a note) only from before it.
+pub const FIRST_SEALED_REVISION: u32 = 3;
 
 /// The coverage block names the bearings and conditions the report has.
 fn check_coverage(r: &Report, fail: &mut Fail) {
@@ -344,6 +358,14 @@ mod tests {
         let mut e = r.clone();
         e.content_digest = None;
         assert!(errors(&e).contains("digest was removed"));
+        // Both removed: accepted only from a revision before every build sealed.
+        let mut e = r.clone();
+        e.content_digest = None;
+        e.coverage = None;
+        e.tool.model_revision = FIRST_SEALED_REVISION - 1;
+        assert_eq!(errors(&e), "");
+        e.tool.model_revision = crate::provenance::MODEL_REVISION;
+        assert!(errors(&e).contains("both were removed"), "{}", errors(&e));
     }
 
     #[test]

@@ -76,9 +76,13 @@ impl Cache {
         }
     }
 
-    /// Store a result under its id (atomically).
+    /// Store a result under its id (atomically). An entry path that is not a regular file (a
+    /// FIFO or device someone put there) is never replaced: the result is then not cached.
     pub fn put(&self, r: &ConditionResult) -> Result<(), Error> {
         let p = self.path_of(&r.id);
+        if crate::report_io::not_a_regular_file(&p).is_some() {
+            return Ok(());
+        }
         crate::report_io::write_atomic(&p, &encode(r))
     }
 }

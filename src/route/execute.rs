@@ -156,7 +156,13 @@ pub fn execute(
                 }
                 Lookup::Miss => {}
                 Lookup::Corrupt(why) => {
-                    eprintln!("warning: cache entry {id} is corrupt ({why}); recomputing it");
+                    let keep = if why.contains("expected a regular file") {
+                        " (the entry is not a regular file, so it is left as it is and the result \
+                         is not cached)"
+                    } else {
+                        ""
+                    };
+                    eprintln!("warning: cache entry {id} is corrupt ({why}); recomputing it{keep}");
                     stats.corrupt.push(id.clone());
                 }
             }
