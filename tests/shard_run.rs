@@ -870,3 +870,35 @@ fn merge_deletes_abandoned_temporary_files_and_keeps_young_ones() {
         .join("temp-out/small-shard/report.json");
     assert_same_report(&std::fs::read_to_string(report).unwrap());
 }
+
+#[test]
+fn merge_writes_nowhere_but_out_for_an_edited_route_name() {
+    // Conditions files travel between jobs; the route name becomes OUT/<name>/. A name that
+    // is not a route name is refused when the file is read; a valid name that is not the
+    // route's own is refused by merge (the route file's content digest covers its name).
+    let f = fixture();
+    let d = dir_with_route();
+    let r = run_in(
+        d.path(),
+        &["conditions", "small.yaml", "--out", "plan.json"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let text = std::fs::read_to_string(d.path().join("plan.json")).unwrap();
+    let store = f.store.to_str().unwrap();
+    for (name, expect) in [
+        ("../../escape", "route name"),
+        ("/tmp/abs", "route name"),
+        ("other-name", "is named"),
+    ] {
+        let mut v: Value = serde_json::from_str(&text).unwrap();
+        v["routes"][0]["name"] = name.into();
+        write_file(d.path(), "edited.json", &serde_json::to_string(&v).unwrap());
+        let r = run_in(
+            d.path(),
+            &["merge", "edited.json", "--store", store, "--out", "out"],
+        );
+        r.bad_input(&[expect]);
+        assert!(!d.path().join("escape").exists() && !Path::new("/tmp/abs").exists());
+        assert!(!d.path().join("out").join(name).exists(), "{name}");
+    }
+}

@@ -288,26 +288,25 @@ pub struct JointSpec {
     pub rail: RailSide,
 }
 
+/// What a route name may be, for messages.
+pub const ROUTE_NAME_RULE: &str = "letters, digits, `-`, `_` and `.` only, starting with a \
+     letter or digit, at most 100 characters (it names the report folder)";
+
+/// Whether `name` may name a route: it becomes a folder name (`reports/<name>/`,
+/// `merge --out DIR/<name>/`), so no path separators, no `.`/`..`, no hidden names.
+pub fn is_route_name(name: &str) -> bool {
+    name.chars()
+        .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
+        && name.starts_with(|c: char| c.is_ascii_alphanumeric())
+        && name.len() <= MAX_NAME_CHARS
+}
+
 impl Validate for RouteSpec {
     fn validate(&self, v: &mut Validator) {
         if self.name.trim().is_empty() {
             v.fail("name", "\"\"", "must not be empty");
-        } else if !self
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
-            || !self.name.starts_with(|c: char| c.is_ascii_alphanumeric())
-            || self.name.len() > MAX_NAME_CHARS
-        {
-            // It names the report folder: no path separators, no `.`/`..` or hidden names.
-            v.fail(
-                "name",
-                format!("{:?}", self.name),
-                format!(
-                    "letters, digits, `-`, `_` and `.` only, starting with a letter or digit, at \
-                     most {MAX_NAME_CHARS} characters (it names the report folder)"
-                ),
-            );
+        } else if !is_route_name(&self.name) {
+            v.fail("name", format!("{:?}", self.name), ROUTE_NAME_RULE);
         }
         v.nested("service", |v| {
             let s = &self.service;

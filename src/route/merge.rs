@@ -27,6 +27,16 @@ pub fn load_current_routes(plan: &ConditionsFile) -> Result<CurrentRoutes, Error
     let mut text_only_changes = Vec::new();
     for r in &plan.routes {
         let i = super::load(&r.route)?;
+        // The name becomes the output folder: it must be the route's own (which the content
+        // digest covers), not only what the conditions file says.
+        if i.route.value.name != r.name {
+            stale.push(InputError::new(format!(
+                "route {} ({}) is named {:?} in its file; the conditions file was edited or \
+                 the route renamed: run `axlelife conditions` again",
+                r.name, r.route, i.route.value.name
+            )));
+            continue;
+        }
         let (then, now) = match &r.content_digest {
             Some(c) => (c.as_str(), i.content_digest.as_str()),
             None => (r.input_digest.as_str(), i.input_digest.as_str()),

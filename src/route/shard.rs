@@ -258,6 +258,13 @@ impl ConditionsFile {
             }
         }
         for r in &f.routes {
+            if !crate::config::route::is_route_name(&r.name) {
+                return Err(bad(format!(
+                    "route name {:?}: {} (edited file?)",
+                    r.name,
+                    crate::config::route::ROUTE_NAME_RULE
+                )));
+            }
             if let Some(id) = r
                 .condition_ids
                 .iter()
