@@ -755,7 +755,16 @@ fn route_cases() -> Vec<Case> {
             "annual_km",
             "5.0e8",
             ROUTE,
-            &["service.annual_km", "(0, 5e6] km", "metres"],
+            &["service.annual_km", "[1, 5e6] km", "metres"],
+        ),
+        yaml_field(
+            "route: annual mileage so small that the lives in years overflow",
+            f,
+            &r,
+            "annual_km",
+            "5.0e-324",
+            ROUTE,
+            &["service.annual_km", "[1, 5e6] km"],
         ),
         yaml_field(
             "route: cant beyond 200 mm",

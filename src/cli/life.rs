@@ -110,8 +110,8 @@ fn check_args(a: &LifeArgs) -> crate::Result<()> {
     v.range("--reliability", a.reliability, 90.0, 99.95);
     v.range("--wheel-diameter-m", a.wheel_diameter_m, 0.3, 1.5);
     v.optional("--annual-km", a.annual_km, |v, f, x| {
-        if v.finite(f, x) && !(x > 0.0 && x <= 1e7) {
-            v.fail(f, x, "must be in (0, 1e7] km");
+        if v.finite(f, x) && !(1.0..=1e7).contains(&x) {
+            v.fail(f, x, "must be in [1, 1e7] km");
         }
     });
     v.optional("--kappa", a.kappa, |v, f, x| v.range(f, x, 0.1, 100.0));

@@ -310,26 +310,27 @@ impl Validate for RouteSpec {
         }
         v.nested("service", |v| {
             let s = &self.service;
-            if v.finite("annual_km", s.annual_km) && !(s.annual_km > 0.0 && s.annual_km <= 5e6) {
+            // At least 1 km: a mileage near 0 gives lives in years beyond the float range.
+            if v.finite("annual_km", s.annual_km) && !(1.0..=5e6).contains(&s.annual_km) {
                 v.fail(
                     "annual_km",
                     s.annual_km,
-                    format!("must be in (0, 5e6] km{}", metres_hint(s.annual_km, 5e6)),
+                    format!("must be in [1, 5e6] km{}", metres_hint(s.annual_km, 5e6)),
                 );
             }
             match (s.design_life_km, s.design_life_years) {
                 (Some(k), None) => {
-                    if v.finite("design_life_km", k) && !(k > 0.0 && k <= 1e8) {
+                    if v.finite("design_life_km", k) && !(1.0..=1e8).contains(&k) {
                         v.fail(
                             "design_life_km",
                             k,
-                            format!("must be in (0, 1e8] km{}", metres_hint(k, 1e8)),
+                            format!("must be in [1, 1e8] km{}", metres_hint(k, 1e8)),
                         );
                     }
                 }
                 (None, Some(y)) => {
-                    if v.finite("design_life_years", y) && !(y > 0.0 && y <= 100.0) {
-                        v.fail("design_life_years", y, "must be in (0, 100] years");
+                    if v.finite("design_life_years", y) && !(0.01..=100.0).contains(&y) {
+                        v.fail("design_life_years", y, "must be in [0.01, 100] years");
                     }
                 }
                 _ => v.fail(

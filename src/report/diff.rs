@@ -325,6 +325,7 @@ pub fn diff(
             rows,
         });
     }
+    check_finite_changes(&bearings, new_path)?;
     let exit_code = if failures.is_empty() {
         crate::error::EXIT_OK
     } else {
@@ -352,6 +353,43 @@ pub fn diff(
 
 fn num(x: f64) -> String {
     crate::render::num(x)
+}
+
+/// Every change written must be a finite number: two finite values far apart (a life of
+/// 1e-300 km against 1.7e308 km) have a change or relative change beyond the float range, which
+/// would be written as ±inf (and `null` in JSON). Such a pair is refused, naming the figures.
+fn check_finite_changes(bearings: &[BearingChange], new_path: &Path) -> Result<(), Error> {
+    let mut errs = Vec::new();
+    let mut check = |path: String, f: &FigureChange| {
+        if !f.change.is_finite() || f.change_pct.is_some_and(|p| !p.is_finite()) {
+            errs.push(
+                InputError::new(format!(
+                    "changes from {} to {} {}: the difference is beyond the float range \
+                     (±1.8e308); the two reports cannot be compared on this figure",
+                    crate::render::num_exact(f.base),
+                    crate::render::num_exact(f.new),
+                    f.unit
+                ))
+                .in_file(new_path)
+                .field(path),
+            );
+        }
+    };
+    for (i, b) in bearings.iter().enumerate() {
+        for f in &b.figures {
+            check(format!("bearings[{i}].{}", f.figure), f);
+        }
+        for (k, r) in b.rows.iter().enumerate() {
+            for f in &r.figures {
+                check(format!("bearings[{i}].rows[{k}].{}", f.figure), f);
+            }
+        }
+    }
+    if errs.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Input(errs))
+    }
 }
 
 fn pct(x: Option<f64>) -> String {
@@ -537,4 +575,28 @@ pub fn junit(d: &ReportDiff) -> String {
         }],
     }
     .to_xml()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_change_beyond_the_float_range_is_refused_with_its_field() {
+        let base = crate::report::fixture::sample_report();
+        let mut new = base.clone();
+        let mut tiny = base.clone();
+        tiny.bearings[2].l10_km = 1e-300;
+        new.bearings[2].l10_km = 1.7e308;
+        let e = diff(&tiny, Path::new("a.json"), &new, Path::new("b.json"), None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("bearings[2].l10_km") && e.contains("beyond the float range"),
+            "{e}"
+        );
+        // Far apart but finite changes pass.
+        new.bearings[2].l10_km = 1e12;
+        assert!(diff(&base, Path::new("a.json"), &new, Path::new("b.json"), None).is_ok());
+    }
 }

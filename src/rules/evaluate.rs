@@ -182,6 +182,15 @@ fn evaluate_rule(
                     ));
                 }
                 let change = (v - b) / b.abs() * 100.0;
+                if !change.is_finite() {
+                    return Err(format!(
+                        "{} of {target} changes from {} to {}: the relative change is beyond \
+                         the float range, so it cannot be checked against a limit",
+                        rule.metric,
+                        crate::render::num_exact(b),
+                        crate::render::num_exact(v)
+                    ));
+                }
                 out.push((
                     target,
                     match kind {
