@@ -115,6 +115,19 @@ fn a_bad_flexible_wheelset_is_refused_with_the_field_and_line() {
             "modal_damping_ratio: 5",
             "`wheelset.flexible.modal_damping_ratio` = 5: must be in [0, 0.2]",
         ),
+        (
+            "wheel: {mass_kg: 360,",
+            "wheel: {mass_kg: 36000,",
+            "`wheelset.flexible` = 72907 kg: the flexible wheelset's axle",
+        ),
+        (
+            "    axle_sections:\n",
+            &format!(
+                "    axle_sections:\n{}",
+                "      - {to_m: 0.001, outer_diameter_mm: 190, inner_diameter_mm: 60}\n".repeat(40)
+            ),
+            "`wheelset.flexible.axle_sections` = 44 sections: at most 32",
+        ),
     ] {
         assert!(v.contains(from));
         let vp = write_file(dir.path(), "v.yaml", &v.replace(from, to));

@@ -213,6 +213,24 @@ impl Validate for VehicleSpec {
                     format!("must reach the bearing centres at half the journal spacing, {need} m"),
                 );
             }
+            let m = f.total_mass_kg();
+            let w = self.wheelset.mass_kg;
+            if m.is_finite()
+                && w.is_finite()
+                && w > 0.0
+                && (m / w - 1.0).abs() > FLEX_MASS_TOLERANCE
+            {
+                v.fail(
+                    "wheelset.flexible",
+                    format!("{m:.0} kg"),
+                    format!(
+                        "the flexible wheelset's axle (from its sections and density), wheels and \
+                         discs weigh {m:.0} kg, not wheelset.mass_kg = {w} kg (within {:.0} %): \
+                         the two descriptions must be of the same wheelset",
+                        100.0 * FLEX_MASS_TOLERANCE
+                    ),
+                );
+            }
             let b = 0.5 * self.wheel_rail.contact_spacing_m;
             if b.is_finite() && need.is_finite() && b >= need {
                 v.fail(
@@ -251,6 +269,31 @@ impl Validate for WheelsetSpec {
     }
 }
 
+/// Most sections of a flexible axle (docs/limits.md): a stepped axle has a handful, and the
+/// beam's element count grows with them (500 sections took 22 s for 0.1 s of a condition).
+pub const MAX_AXLE_SECTIONS: usize = 32;
+/// Most discs on a flexible axle (docs/limits.md).
+pub const MAX_DISCS: usize = 8;
+/// How far the flexible wheelset's own mass may be from `wheelset.mass_kg` (relative).
+pub const FLEX_MASS_TOLERANCE: f64 = 0.05;
+
+impl FlexibleWheelsetSpec {
+    /// Mass of the whole wheelset as this description builds it: the hollow axle (both halves,
+    /// from the sections' diameters and the density), two wheels and the discs, kg.
+    pub fn total_mass_kg(&self) -> f64 {
+        let mut from = 0.0;
+        let mut axle_half = 0.0;
+        for a in &self.axle_sections {
+            let (d, di) = (a.outer_diameter_mm * 1e-3, a.inner_diameter_mm * 1e-3);
+            axle_half += std::f64::consts::FRAC_PI_4 * (d * d - di * di) * (a.to_m - from);
+            from = a.to_m;
+        }
+        2.0 * axle_half * self.density_kg_m3
+            + 2.0 * self.wheel.mass_kg
+            + self.discs.iter().map(|d| d.mass_kg).sum::<f64>()
+    }
+}
+
 impl Validate for FlexibleWheelsetSpec {
     fn validate(&self, v: &mut Validator) {
         v.range("youngs_modulus_gpa", self.youngs_modulus_gpa, 50.0, 500.0);
@@ -265,6 +308,25 @@ impl Validate for FlexibleWheelsetSpec {
         );
         if self.axle_sections.is_empty() {
             v.fail("axle_sections", "[]", "needs at least one section");
+        }
+        if self.axle_sections.len() > MAX_AXLE_SECTIONS {
+            v.fail(
+                "axle_sections",
+                format!("{} sections", self.axle_sections.len()),
+                format!(
+                    "at most {MAX_AXLE_SECTIONS} (a stepped axle has a handful; the beam's cost \
+                     grows with the count)"
+                ),
+            );
+            return;
+        }
+        if self.discs.len() > MAX_DISCS {
+            v.fail(
+                "discs",
+                format!("{} discs", self.discs.len()),
+                format!("at most {MAX_DISCS}"),
+            );
+            return;
         }
         let mut prev = 0.0;
         for (i, a) in self.axle_sections.iter().enumerate() {
