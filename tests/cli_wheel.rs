@@ -596,3 +596,32 @@ fn a_vehicle_case_takes_measured_wheels() {
         "gone.csv",
     ]);
 }
+
+#[test]
+fn a_bare_data_file_name_is_found_beside_the_route_not_in_the_current_directory() {
+    // The route in `a/` names `wheels.csv`; the run starts in `b/`, which holds a different
+    // (broken) `wheels.csv`. The route's own file must be read (it was the cwd's before).
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    std::fs::create_dir_all(&a).unwrap();
+    std::fs::create_dir_all(&b).unwrap();
+    let measured = SmallRoute {
+        name: "meas",
+        polygon: None,
+        ..SmallRoute::default()
+    }
+    .yaml()
+    .replace(
+        "  polygon_grid_km:",
+        "  measured_file: wheels.csv\n  polygon_grid_km:",
+    );
+    write_file(&a, "meas.yaml", &measured);
+    write_file(&a, "wheels.csv", &eight_wheels_csv(0.0));
+    write_file(&b, "wheels.csv", "not,a,wheel,file\n");
+    let r = axlelife_in(&b, &["run", "../a/meas.yaml", "--dry-run"]);
+    assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
+    // And without the route's file, the error names the path beside the route.
+    std::fs::remove_file(a.join("wheels.csv")).unwrap();
+    let r = axlelife_in(&b, &["run", "../a/meas.yaml", "--dry-run"]);
+    r.bad_input(&["wheels.measured_file", "a/wheels.csv"]);
+}

@@ -242,7 +242,7 @@ fn measured_wheels(
     let case = &loaded.value;
     Ok(match &case.excitation.measured_wheels_file {
         Some(m) => {
-            let path = std::path::PathBuf::from(config::resolve_relative(m, &loaded.source));
+            let path = config::resolve_data_path(m, &loaded.source);
             crate::route::read_measured_wheels(
                 &path,
                 Some(vehicle.wheelset.wheel_diameter_m * 1000.0),

@@ -241,6 +241,18 @@ pub fn resolve_relative(reference: &str, referring: &Source) -> String {
     }
 }
 
+/// Resolve a data file (a measured profile, measured wheels, a spectrum CSV) named inside a
+/// file: always a path, so a relative one, bare names (`plain.csv`) included, is taken
+/// relative to the referring file's directory, never to the current directory.
+pub fn resolve_data_path(reference: &str, referring: &Source) -> std::path::PathBuf {
+    match referring {
+        Source::File { path } if Path::new(reference).is_relative() => path
+            .parent()
+            .map_or_else(|| Path::new(reference).to_path_buf(), |d| d.join(reference)),
+        _ => Path::new(reference).to_path_buf(),
+    }
+}
+
 /// An error about a field of a loaded file, with its line where the file can be located.
 pub fn field_error<T>(
     loaded: &Loaded<T>,

@@ -145,7 +145,7 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
             }
         };
         let field = format!("segments[{i}].irregularity.{field}");
-        let path = PathBuf::from(config::resolve_relative(&reference, &route.source));
+        let path = config::resolve_data_path(&reference, &route.source);
         match crate::input::read_bytes(&path, crate::input::MAX_CSV_BYTES) {
             Ok(bytes) => {
                 // Parse now so that a bad file fails before any simulation.
@@ -210,7 +210,7 @@ pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
     }
     let mut measured_wheels = None;
     if let Some(m) = &r.wheels.measured_file {
-        let path = PathBuf::from(config::resolve_relative(m, &route.source));
+        let path = config::resolve_data_path(m, &route.source);
         let d = vehicle
             .as_ref()
             .ok()
