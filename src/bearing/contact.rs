@@ -215,7 +215,7 @@ impl RollerContactLaw {
     ///
     /// Why four at once: the scalar Newton is one chain of dependent multiplies and a division
     /// per iteration (latency-bound); here the rollers' iterations run side by side in the
-    /// lanes of one vector ([`Self::newton4`]), each lane doing the scalar iteration's
+    /// lanes of one vector ([`Self::newton_lanes`]), each lane doing the scalar iteration's
     /// operations in the scalar order and stopping where it stops. The rare fallbacks (a warm
     /// start that leaves the domain: the cold start; no solution there: the bracketed solve)
     /// are scalar, as in [`RollerContactLaw::loads_warm`]. The inputs are read from slices

@@ -492,7 +492,7 @@ impl CoupledModel {
         x
     }
 
-    /// Index of bearing (bogie i, axle j, side s) in [`CoupledModel::bearings`].
+    /// Index of bearing (bogie i, axle j, side s) in [`LastEvaluation::bearings`].
     pub fn bearing_index(i: usize, j: usize, s: usize) -> usize {
         4 * i + 2 * j + s
     }
