@@ -46,6 +46,28 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> crate::Result<()> {
     })
 }
 
+/// Refuse an output path that is one of the command's input files (named by `inputs`; names
+/// that are not existing files, such as built-in names, are skipped): the output would replace
+/// the input. A new output path is never an input.
+pub fn check_not_an_input(out: &Path, flag: &str, inputs: &[&Path]) -> crate::Result<()> {
+    let Ok(o) = std::fs::canonicalize(out) else {
+        return Ok(());
+    };
+    for i in inputs {
+        if std::fs::canonicalize(i).is_ok_and(|c| c == o) {
+            return Err(crate::InputError::new(format!(
+                "is also an input of this command ({}); the output would replace it: choose \
+                 another path",
+                i.display()
+            ))
+            .field(flag)
+            .value(out.display())
+            .into());
+        }
+    }
+    Ok(())
+}
+
 /// What `path` is when it exists and is not a regular file (a device node, FIFO, socket or
 /// symbolic link), as words for a message; `None` for a regular file, a directory (refused
 /// separately) or a new path. The atomic write renames a temporary file over the path, which

@@ -119,3 +119,77 @@ fn a_device_node_is_classified_without_writing_to_it() {
         None
     );
 }
+
+#[test]
+fn an_output_that_is_one_of_the_inputs_is_refused_and_the_input_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let copy = |from: &str, to: &str| {
+        std::fs::copy(from, d.join(to)).unwrap();
+        std::fs::read(d.join(to)).unwrap()
+    };
+    let report = copy(REPORT, "report.json");
+    let wheels = copy(WHEELS, "wheels.csv");
+    let route = copy(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/profiles/routes/reference-hsr.yaml"
+        ),
+        "route.yaml",
+    );
+    for (args, input, bytes) in [
+        (
+            &[
+                "check",
+                "report.json",
+                "--rules",
+                "multiple-unit-guideline",
+                "--junit",
+                "report.json",
+            ][..],
+            "report.json",
+            &report,
+        ),
+        (
+            &[
+                "diff",
+                "report.json",
+                "report.json",
+                "--junit",
+                "report.json",
+            ],
+            "report.json",
+            &report,
+        ),
+        (
+            &["wheel", "wheels.csv", "--plot", "wheels.csv"],
+            "wheels.csv",
+            &wheels,
+        ),
+        (
+            &["conditions", "route.yaml", "--out", "route.yaml"],
+            "route.yaml",
+            &route,
+        ),
+    ] {
+        let r = axlelife_in(d, args);
+        r.bad_input(&["also an input of this command"]);
+        assert_eq!(&std::fs::read(d.join(input)).unwrap(), bytes, "{args:?}");
+    }
+    // run --junit into its own report folder (which it writes as a unit), left by a run before.
+    std::fs::create_dir(d.join("out")).unwrap();
+    let r = axlelife_in(
+        d,
+        &[
+            "run",
+            "route.yaml",
+            "--rules",
+            "multiple-unit-guideline",
+            "--out",
+            "out",
+            "--junit",
+            "out/report.json",
+        ],
+    );
+    r.bad_input(&["--junit", "inside the report folder"]);
+}

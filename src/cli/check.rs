@@ -29,6 +29,9 @@ pub struct CheckArgs {
 pub fn run(a: CheckArgs) -> crate::Result<u8> {
     if let Some(p) = &a.junit {
         crate::report_io::check_output_file(p, "--junit")?;
+        let mut inputs = vec![a.report.as_path(), std::path::Path::new(&a.rules)];
+        inputs.extend(a.baseline.as_deref());
+        crate::report_io::check_not_an_input(p, "--junit", &inputs)?;
     }
     let set = rules::load(&a.rules)?;
     let report = rules::read_report(&a.report)?;

@@ -56,6 +56,13 @@ const BALANCE_AT: [usize; 3] = [3, 10, 32];
 
 pub fn run(a: ConditionsArgs) -> crate::Result<u8> {
     crate::report_io::check_output_file(&a.out, "--out")?;
+    let mut inputs: Vec<&std::path::Path> = a
+        .routes
+        .iter()
+        .map(|r| std::path::Path::new(r.as_str()))
+        .collect();
+    inputs.extend(a.rules.as_deref().map(std::path::Path::new));
+    crate::report_io::check_not_an_input(&a.out, "--out", &inputs)?;
     let intervals = match &a.intervals_km {
         Some(t) => Some(route::sweep::parse_intervals(t, "--intervals-km")?),
         None => None,

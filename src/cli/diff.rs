@@ -29,6 +29,7 @@ pub struct DiffArgs {
 pub fn run(a: DiffArgs) -> crate::Result<u8> {
     if let Some(p) = &a.junit {
         crate::report_io::check_output_file(p, "--junit")?;
+        crate::report_io::check_not_an_input(p, "--junit", &[&a.base, &a.new])?;
     }
     if let Some(p) = a.max_l10_drop_pct {
         if !(p.is_finite() && (0.0..=100.0).contains(&p)) {

@@ -147,6 +147,23 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(&name));
+    if let Some(j) = &a.junit {
+        let inputs = [std::path::Path::new(&a.route)];
+        crate::report_io::check_not_an_input(j, "--junit", &inputs)?;
+        // The report folder is written as a unit: the JUnit file must not be one of its files.
+        if let (Ok(j_abs), Ok(out_abs)) = (std::path::absolute(j), std::path::absolute(&out)) {
+            if j_abs.starts_with(&out_abs) {
+                return Err(crate::InputError::new(format!(
+                    "is inside the report folder {} (--out), whose files the run writes; put \
+                     the JUnit file beside it",
+                    out.display()
+                ))
+                .field("--junit")
+                .value(j.display())
+                .into());
+            }
+        }
+    }
     if a.dry_run {
         return print_dry_run(&a, &name, &exp);
     }

@@ -357,6 +357,7 @@ pub fn plot_svg(r: &WheelSpectrumReport) -> String {
 pub fn run(a: WheelArgs) -> crate::Result<u8> {
     if let Some(p) = &a.plot {
         crate::report_io::check_output_file(p, "--plot")?;
+        crate::report_io::check_not_an_input(p, "--plot", &[&a.file])?;
     }
     if let Some(d) = a.wheel_diameter_mm {
         let (lo, hi) = mw::DIAMETER_RANGE_MM;
