@@ -776,6 +776,27 @@ fn merge_of_an_interval_sweep_writes_the_plan_that_plan_writes() {
     assert!(route["verdicts"]["checks"].as_array().unwrap().len() > 1);
     assert!(route["plan"]["recommended_interval_km"].as_f64().is_some());
     assert_eq!(doc["exit_code"], 0);
+    // `--format markdown`: the plan in Markdown (its table), as `plan --format markdown` prints.
+    let m = run_in(
+        d.path(),
+        &[
+            "merge",
+            "sweep.json",
+            "--store",
+            "store",
+            "--out",
+            "merged-md",
+            "--format",
+            "markdown",
+        ],
+    );
+    assert_eq!(m.code, 0, "{}{}", m.stdout, m.stderr);
+    assert!(
+        m.stdout.contains("# Maintenance plan: small-shard")
+            && m.stdout.contains("| interval km |"),
+        "{}",
+        m.stdout
+    );
     // `plan` on the same store: nothing simulated, the same plan apart from timing.
     let r = run_in(
         d.path(),

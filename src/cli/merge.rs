@@ -282,7 +282,7 @@ fn write_sweep_plan(
             "plan": plan_dir.join("plan.json").display().to_string(),
         });
     } else {
-        super::plan::write_and_print(&plan, &stats, &plan_dir, start, OutputFormat::Text)?;
+        super::plan::write_and_print(&plan, &stats, &plan_dir, start, s.format)?;
     }
     Ok(super::plan::exit_code(&plan))
 }
