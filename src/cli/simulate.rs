@@ -79,6 +79,34 @@ struct Summary {
     realtime_factor: f64,
 }
 
+/// The end of every `simulate`: summary.json and histories.parquet written, a warning when
+/// the run is numerically unhealthy, and the result on stdout (`line` in text format).
+pub(crate) fn finish(
+    a: &SimulateArgs,
+    case: &str,
+    summary: &impl Serialize,
+    health: &crate::dynamics::health::NumericalHealth,
+    (histories, recorder): (&[String], &crate::dynamics::observers::Recorder),
+    line: &str,
+) -> crate::Result<()> {
+    write_outputs(&a.out, summary, histories, recorder)?;
+    if let Some(w) = crate::dynamics::simulate::health_warning(health) {
+        eprintln!("{w}");
+    }
+    super::output_format::emit(
+        a.output.get(),
+        &format!("Simulation: {case}"),
+        summary,
+        || {
+            println!("{line}");
+            println!(
+                "wrote {}/summary.json and histories.parquet",
+                a.out.display()
+            );
+        },
+    )
+}
+
 /// `DIR/summary.json` and `DIR/histories.parquet` (time plus the recorded channels), atomically.
 pub(crate) fn write_outputs(
     out: &std::path::Path,
@@ -250,29 +278,22 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
         wall_time_s: result.run.wall_time_s,
         realtime_factor: result.run.realtime_factor(),
     };
-    write_outputs(&a.out, &summary, &result.recorded, &result.recorder)?;
-    if let Some(w) = crate::dynamics::simulate::health_warning(&summary.numerical_health) {
-        eprintln!("{w}");
-    }
-    super::output_format::emit(
-        a.output.get(),
-        &format!("Simulation: {}", case.name),
+    let line = format!(
+        "{}: peak wheel–rail force {:.1} kN (static {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
+        case.name,
+        summary.wheel_rail_force[0].peak_n.max(summary.wheel_rail_force[1].peak_n) / 1e3,
+        result.static_wheel_load_n / 1e3,
+        result.run.steps,
+        result.run.time_step_s,
+        summary.realtime_factor
+    );
+    finish(
+        &a,
+        &case.name,
         &summary,
-        || {
-            println!(
-                "{}: peak wheel–rail force {:.1} kN (static {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
-                case.name,
-                summary.wheel_rail_force[0].peak_n.max(summary.wheel_rail_force[1].peak_n) / 1e3,
-                result.static_wheel_load_n / 1e3,
-                result.run.steps,
-                result.run.time_step_s,
-                summary.realtime_factor
-            );
-            println!(
-                "wrote {}/summary.json and histories.parquet",
-                a.out.display()
-            );
-        },
+        &summary.numerical_health,
+        (&result.recorded, &result.recorder),
+        &line,
     )?;
     Ok(super::EXIT_OK)
 }

@@ -152,30 +152,22 @@ pub fn run(
     )?;
     bar.finish();
     let summary = summarise(case, &r, &record, &names, seed, duration);
-    let peak_max = summary.peak_outer_contact_load_max_n;
-    super::simulate::write_outputs(&a.out, &summary, &summary.histories, &r.recorder)?;
-    if let Some(w) = crate::dynamics::simulate::health_warning(&summary.numerical_health) {
-        eprintln!("{w}");
-    }
-    super::output_format::emit(
-        a.output.get(),
-        &format!("Simulation: {}", case.name),
+    let line = format!(
+        "{}: peak roller–outer-raceway load {:.2} kN (static bearing load {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
+        case.name,
+        summary.peak_outer_contact_load_max_n / 1e3,
+        r.info.static_bearing_load_n / 1e3,
+        r.info.run.steps,
+        r.info.run.time_step_s,
+        summary.realtime_factor
+    );
+    super::simulate::finish(
+        a,
+        &case.name,
         &summary,
-        || {
-            println!(
-                "{}: peak roller–outer-raceway load {:.2} kN (static bearing load {:.1} kN), {} steps of {:.2e} s, {:.2} simulated s per wall s",
-                case.name,
-                peak_max / 1e3,
-                r.info.static_bearing_load_n / 1e3,
-                r.info.run.steps,
-                r.info.run.time_step_s,
-                summary.realtime_factor
-            );
-            println!(
-                "wrote {}/summary.json and histories.parquet",
-                a.out.display()
-            );
-        },
+        &summary.numerical_health,
+        (&summary.histories, &r.recorder),
+        &line,
     )?;
     Ok(super::EXIT_OK)
 }
