@@ -156,7 +156,8 @@ pub fn execute(
                 }
                 Lookup::Miss => {}
                 Lookup::Corrupt(why) => {
-                    let keep = if why.contains("expected a regular file") {
+                    let keep = if crate::report_io::not_a_regular_file(&cache.path_of(id)).is_some()
+                    {
                         " (the entry is not a regular file, so it is left as it is and the result \
                          is not cached)"
                     } else {
