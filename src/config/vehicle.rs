@@ -270,7 +270,7 @@ impl Validate for WheelsetSpec {
 }
 
 /// Most sections of a flexible axle (docs/limits.md): a stepped axle has a handful, and the
-/// beam's element count grows with them (500 sections took 22 s for 0.1 s of a condition).
+/// beam's element count, and so its set-up time and memory, grow with them.
 pub const MAX_AXLE_SECTIONS: usize = 32;
 /// Most discs on a flexible axle (docs/limits.md).
 pub const MAX_DISCS: usize = 8;

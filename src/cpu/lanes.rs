@@ -206,11 +206,11 @@ impl Isa for Avx {
     const AVX: bool = true;
     #[inline(always)]
     fn splat(self, x: f64) -> wide::f64x4 {
-        wide::f64x4::splat(x)
+        Portable.splat(x)
     }
     #[inline(always)]
     fn load(self, a: [f64; 4]) -> wide::f64x4 {
-        wide::f64x4::from(a)
+        Portable.load(a)
     }
 }
 
