@@ -321,6 +321,20 @@ fn bad_files_exit_2_with_the_line() {
     axlelife(&["wheel", "/dev/null", "--max-order", "0"]).bad_input(&["--max-order"]);
 }
 
+/// The small route named `meas` on the measured wheels of `wheels.csv` (beside it).
+fn measured_route_yaml() -> String {
+    SmallRoute {
+        name: "meas",
+        polygon: None,
+        ..SmallRoute::default()
+    }
+    .yaml()
+    .replace(
+        "  polygon_grid_km:",
+        "  measured_file: wheels.csv\n  polygon_grid_km:",
+    )
+}
+
 /// The eight wheels of a car, each with a 40 µm 20th order in the model's convention
 /// (Δr = 0.04 sin(20β) mm, i.e. a measured deviation of −40 sin(20θ) µm), in the long layout.
 fn eight_wheels_csv(extra_um: f64) -> String {
@@ -358,16 +372,7 @@ fn a_route_runs_on_measured_wheels_as_on_the_polygon_they_reproduce() {
         ..SmallRoute::default()
     }
     .yaml();
-    let measured = SmallRoute {
-        name: "meas",
-        polygon: None,
-        ..SmallRoute::default()
-    }
-    .yaml()
-    .replace(
-        "  polygon_grid_km:",
-        "  measured_file: wheels.csv\n  polygon_grid_km:",
-    );
+    let measured = measured_route_yaml();
     write_file(dir, "poly.yaml", &polygon);
     write_file(dir, "meas.yaml", &measured);
     write_file(dir, "wheels.csv", &eight_wheels_csv(0.0));
@@ -605,16 +610,7 @@ fn a_bare_data_file_name_is_found_beside_the_route_not_in_the_current_directory(
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
     std::fs::create_dir_all(&a).unwrap();
     std::fs::create_dir_all(&b).unwrap();
-    let measured = SmallRoute {
-        name: "meas",
-        polygon: None,
-        ..SmallRoute::default()
-    }
-    .yaml()
-    .replace(
-        "  polygon_grid_km:",
-        "  measured_file: wheels.csv\n  polygon_grid_km:",
-    );
+    let measured = measured_route_yaml();
     write_file(&a, "meas.yaml", &measured);
     write_file(&a, "wheels.csv", &eight_wheels_csv(0.0));
     write_file(&b, "wheels.csv", "not,a,wheel,file\n");

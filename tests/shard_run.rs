@@ -96,6 +96,17 @@ fn dir_with_route() -> tempfile::TempDir {
     d
 }
 
+/// [`dir_with_route`] with the route's conditions file `plan.json` written beside it.
+fn dir_with_route_and_conditions() -> tempfile::TempDir {
+    let d = dir_with_route();
+    let r = run_in(
+        d.path(),
+        &["conditions", "small.yaml", "--out", "plan.json"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    d
+}
+
 /// A new store holding the single run's entries except `skip`.
 fn store_without(name: &str, skip: &[&str]) -> PathBuf {
     let f = fixture();
@@ -355,12 +366,7 @@ fn merge_names_missing_and_corrupt_conditions_and_exits_2() {
 #[test]
 fn merge_refuses_a_route_changed_since_conditions() {
     let f = fixture();
-    let d = dir_with_route();
-    let r = run_in(
-        d.path(),
-        &["conditions", "small.yaml", "--out", "plan.json"],
-    );
-    assert_eq!(r.code, 0, "{}", r.stderr);
+    let d = dir_with_route_and_conditions();
     let merge_again = || {
         let store = f.store.to_str().unwrap();
         run_in(
@@ -898,12 +904,7 @@ fn merge_writes_nowhere_but_out_for_an_edited_route_name() {
     // is not a route name is refused when the file is read; a valid name that is not the
     // route's own is refused by merge (the route file's content digest covers its name).
     let f = fixture();
-    let d = dir_with_route();
-    let r = run_in(
-        d.path(),
-        &["conditions", "small.yaml", "--out", "plan.json"],
-    );
-    assert_eq!(r.code, 0, "{}", r.stderr);
+    let d = dir_with_route_and_conditions();
     let text = std::fs::read_to_string(d.path().join("plan.json")).unwrap();
     let store = f.store.to_str().unwrap();
     for (name, expect) in [
