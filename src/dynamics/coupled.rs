@@ -14,7 +14,7 @@ use super::axlebox::journal_load;
 use super::bodies::{apply, gather, point_motion};
 use super::contact::hertz_force_and_cube_root;
 use super::excitation_input::{RailProfile, WheelProfile};
-use super::integrator::{Dynamics, ImplicitDamper, LinearPart};
+use super::integrator::{CarriedState, Dynamics, ImplicitDamper, LinearPart};
 use super::modal_beam::{dot1, dot2};
 use super::track::{RailForces, VerticalTrack};
 use super::track_lateral::LateralTrack;
@@ -992,14 +992,7 @@ impl Dynamics for CoupledModel {
         }
     }
 
-    fn after_step(
-        &mut self,
-        t: f64,
-        x: &mut [f64],
-        v: &mut [f64],
-        a: &mut [f64],
-        a_prev: &mut [f64],
-    ) {
+    fn after_step(&mut self, t: f64, mut state: CarriedState<'_>) {
         let nv = self.track_v.dofs();
         let nl = self.track_l.dofs();
         for i in 0..2 {
@@ -1008,7 +1001,7 @@ impl Dynamics for CoupledModel {
                 continue;
             }
             let win = &mut self.windows[i];
-            for vec in [&mut *x, &mut *v, &mut *a, &mut *a_prev] {
+            for vec in state.all() {
                 for r in 0..2 {
                     let o = self.v_off[i][r];
                     win.v_shift.apply(&self.track_v, &mut vec[o..o + nv]);

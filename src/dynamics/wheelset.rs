@@ -8,7 +8,7 @@
 
 use super::contact::{hertz_force, hertz_potential};
 use super::excitation_input::{RailProfile, WheelProfile};
-use super::integrator::Dynamics;
+use super::integrator::{CarriedState, Dynamics};
 use super::track::VerticalTrack;
 use super::window::{WindowPolicy, WindowShift};
 use crate::bearing::geometry::G as GRAVITY;
@@ -226,14 +226,7 @@ impl Dynamics for WheelsetOnTrack {
         f[d.ts] = fts;
     }
 
-    fn after_step(
-        &mut self,
-        t: f64,
-        x: &mut [f64],
-        v: &mut [f64],
-        a: &mut [f64],
-        a_prev: &mut [f64],
-    ) {
+    fn after_step(&mut self, t: f64, mut state: CarriedState<'_>) {
         let Some((policy, shift)) = self.window.as_mut() else {
             return;
         };
@@ -242,7 +235,7 @@ impl Dynamics for WheelsetOnTrack {
             return;
         }
         let rd = self.rail_dofs;
-        for vec in [x, v, a, a_prev] {
+        for vec in state.all() {
             for r in 0..2 {
                 shift.apply(&self.track, &mut vec[r * rd..(r + 1) * rd]);
             }

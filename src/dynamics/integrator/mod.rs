@@ -13,25 +13,35 @@
 //! **Stiff dampers.** The velocity update is the two-step Adams–Bashforth rule, which is stable
 //! for a damping rate κ = c/m only while κΔt < 1 (0.94 at ωΔt = 0.5). The wheel–rail creep force
 //! is such a damper between a heavy wheelset and the light rail head (c = f22/V ≈ 1e5 N·s/m on
-//! ≈ 3 kg of modal mass: κΔt ≈ 1.5 at 250 km/h, more at lower speed), so a system may declare
-//! rank-one dampers c g gᵀ ([`ImplicitDamper`]) that the step treats linearly implicitly
-//! (a W-method): both acceleration combinations of the step are multiplied by
-//! P = Π (I + Δt c M⁻¹ g gᵀ)⁻¹ (Sherman–Morrison, O(len g) each):
+//! ≈ 3 kg of modal mass: κΔt ≈ 1.6 at 250 km/h, more at lower speed), so a system may declare
+//! rank-one dampers c g gᵀ ([`ImplicitDamper`]) whose direction the step treats apart; forces
+//! are still evaluated in full at the predicted state, so a steady state is exact. Two
+//! treatments ([`DamperScheme`]):
 //!
-//! ```text
-//! X₊ = X + V Δt + P[(½ + ψ) A − ψ A₋] Δt²
-//! V₊ = V + P[(1 + φ) A − φ A₋] Δt
-//! ```
+//! - **Backward Euler along g** (the default; a W-method): both acceleration combinations of
+//!   the step are multiplied by P = Π (I + Δt c M⁻¹ g gᵀ)⁻¹ (Sherman–Morrison, O(len g) each):
 //!
-//! Forces are still evaluated in full at the predicted state, so a steady state is exact and
-//! motions slow against 1/κ are untouched (P → I on them to O(Δt/τ)); only the fast relaxation
-//! along M⁻¹g, whose time constant m/c (≈ 27 µs) is below the model's resolution anyway, is
-//! damped instead of amplified. Stability (scalar model a = −ω²x − κv with the damper implicit):
-//! spectral radius ≤ 1 for every κΔt ≥ 0 and ωΔt ≤ 1.5 (checked in the tests below and in
-//! `tests/numerical_integrity.rs` on the coupled model); P is an M-norm contraction, so several
-//! dampers applied in sequence stay stable. Accuracy: first order along the damper direction
-//! (a W-method with the exact Jacobian there), second order elsewhere.
+//!   ```text
+//!   X₊ = X + V Δt + P[(½ + ψ) A − ψ A₋] Δt²
+//!   V₊ = V + P[(1 + φ) A − φ A₋] Δt
+//!   ```
+//!
+//!   Stable for every κΔt ≥ 0 and ωΔt ≤ 1.5 (scalar model a = −ω²x − κv; P is an M-norm
+//!   contraction, so several dampers in sequence stay stable), but first order along g: its
+//!   error is an added mass Δt·c (≈ 4 kg at the automatic step, against ≈ 3 kg of rail-head
+//!   modal mass), which feeds the axle boxes' rocking band (60–140 Hz); the measured step
+//!   dependence is in docs/model-and-validation.md.
+//! - **Exponential along g** (ETD2, `exponential.rs`): u = gᵀv obeys u̇ = −κu + N(t) with
+//!   κ = c gᵀM⁻¹g; the linear part is integrated exactly and N, the rest of the acceleration
+//!   along g, as the line through its values at the last two step starts (held constant for a
+//!   step after κ changed by more than 25 %: a contact loss or a landing). Stable for every
+//!   κΔt and ωΔt ≤ 1; 8× more accurate than backward Euler at κΔt = 1.6 and second order as
+//!   κΔt → 0. Not yet the default: with it the bearing channels' step dependence falls from 27
+//!   to 13 of 128 statistics off by more than 2 % on the paper's combined case, but one axle
+//!   box whose rocking is undamped still amplifies the remaining error
+//!   (docs/model-and-validation.md, "Step convergence bearing by bearing").
 
+mod exponential;
 pub mod static_jacobian;
 mod statics;
 mod step_limits;
@@ -40,5 +50,5 @@ mod zhai;
 
 pub use statics::static_equilibrium;
 pub use step_limits::*;
-pub use system::{Dynamics, ImplicitDamper, LinearPart, Restrained};
-pub use zhai::{Zhai, ZhaiParams};
+pub use system::{CarriedState, Dynamics, ImplicitDamper, LinearPart, Restrained};
+pub use zhai::{DamperScheme, Zhai, ZhaiParams};

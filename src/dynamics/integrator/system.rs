@@ -2,6 +2,7 @@
 //! stiff dampers that the step treats linearly implicitly, its linear parts for the static
 //! Jacobian, and a wrapper holding some coordinates.
 
+use super::exponential::Along;
 use nalgebra::DMatrix;
 
 /// A velocity-proportional coupling f = −c g (gᵀv) that the integrator treats linearly
@@ -82,6 +83,76 @@ impl ImplicitDamper {
         }
     }
 
+    /// The exponential step along this damper (see [`super::exponential`]) on the explicit
+    /// increments `ax` (position, ×Δt²) and `av` (velocity, ×Δt) of the step: their components
+    /// along M⁻¹g are replaced so that gᵀ of the step's position and velocity increments are
+    /// the exponential rule's; every other component is left as it is. `v` and `v_prev` are
+    /// the velocities at this and the previous step start (`None`: no previous step); `psi`,
+    /// `phi` the weights that built `ax`, `av` from a and a₋ (ψ ≠ φ/2).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(super) fn apply_exponential_pair(
+        &self,
+        dt: f64,
+        inv_m: &[f64],
+        g_minv_g: f64,
+        (psi, phi): (f64, f64),
+        (v, v_prev): (&[f64], Option<&[f64]>),
+        ax: &mut [f64],
+        av: &mut [f64],
+    ) {
+        if self.c <= 0.0 || g_minv_g <= 0.0 {
+            return;
+        }
+        let kappa = self.c * g_minv_g;
+        let (sx, sv) = self.dot_pair(ax, av);
+        // gᵀa and gᵀa₋ back from sx = (½ + ψ)gᵀa − ψ gᵀa₋ and sv = (1 + φ)gᵀa − φ gᵀa₋ (they
+        // hold the corrections of the dampers applied before this one: forces on it). The
+        // first step (ψ = φ = 0) has sv = gᵀa.
+        let det = psi - 0.5 * phi;
+        let (acc, acc_prev) = if psi == 0.0 && phi == 0.0 {
+            (sv, sv)
+        } else {
+            (
+                (psi * sv - phi * sx) / det,
+                ((0.5 + psi) * sv - (1.0 + phi) * sx) / det,
+            )
+        };
+        let along = match v_prev {
+            None => Along {
+                u: self.dot(v),
+                acc,
+                previous: None,
+            },
+            Some(vp) => {
+                let (u, u_prev) = self.dot_pair(v, vp);
+                Along {
+                    u,
+                    acc,
+                    previous: Some((u_prev, acc_prev)),
+                }
+            }
+        };
+        let (dx, du) = super::exponential::increments(dt, kappa, along);
+        let cx = (dx - dt * along.u - dt * dt * sx) / (g_minv_g * dt * dt);
+        let cv = (du - dt * sv) / (g_minv_g * dt);
+        for &(i, g) in &self.head {
+            ax[i] += cx * g * inv_m[i];
+            av[i] += cv * g * inv_m[i];
+        }
+        let o = self.block_start;
+        let n = self.block.len();
+        for (((x, y), g), im) in ax[o..o + n]
+            .iter_mut()
+            .zip(av[o..o + n].iter_mut())
+            .zip(&self.block)
+            .zip(&inv_m[o..o + n])
+        {
+            *x += cx * g * im;
+            *y += cv * g * im;
+        }
+    }
+
     /// gᵀ M⁻¹ g: the inverse of the effective mass the damper acts on, 1/kg: the block's part
     /// as declared ([`Self::block_inverse_mass`]) or summed on four accumulators (a single sum
     /// of a few hundred terms is one chain of dependent adds; eight of them per step cost 3 %
@@ -159,6 +230,31 @@ impl ImplicitDamper {
     }
 }
 
+/// The state-shaped vectors the integrator carries from one step to the next: a system that
+/// changes its coordinates between steps (a moving track window remaps its modes) must change
+/// every one of them in the same way.
+pub struct CarriedState<'a> {
+    pub x: &'a mut [f64],
+    pub v: &'a mut [f64],
+    pub a: &'a mut [f64],
+    pub a_prev: &'a mut [f64],
+    /// Velocities at the previous step start (valid where implicit dampers act).
+    pub v_prev: &'a mut [f64],
+}
+
+impl CarriedState<'_> {
+    /// All the vectors, for a change applied to each.
+    pub fn all(&mut self) -> [&mut [f64]; 5] {
+        [
+            &mut *self.x,
+            &mut *self.v,
+            &mut *self.a,
+            &mut *self.a_prev,
+            &mut *self.v_prev,
+        ]
+    }
+}
+
 /// A mechanical system with a diagonal mass matrix (modal or lumped coordinates).
 pub trait Dynamics {
     /// Number of degrees of freedom.
@@ -170,17 +266,9 @@ pub trait Dynamics {
     fn forces(&mut self, t: f64, x: &[f64], v: &[f64], f: &mut [f64]);
     /// Human-readable name of degree of freedom `i` (for error messages).
     fn dof_name(&self, i: usize) -> String;
-    /// Called after every accepted step (e.g. to move a track window); may change `x`, `v` and
-    /// the stored previous acceleration consistently. Default: nothing.
-    fn after_step(
-        &mut self,
-        _t: f64,
-        _x: &mut [f64],
-        _v: &mut [f64],
-        _a: &mut [f64],
-        _a_prev: &mut [f64],
-    ) {
-    }
+    /// Called after every accepted step (e.g. to move a track window); may change the state
+    /// the integrator carries, all of its vectors alike. Default: nothing.
+    fn after_step(&mut self, _t: f64, _state: CarriedState<'_>) {}
     /// A fault that the last [`forces`](Dynamics::forces) call found in a sub-model, as (what,
     /// detail): e.g. a bearing whose load is non-finite or absurd while the state still looks
     /// finite. Checked after every step, so it must only read a stored flag. Default: none.

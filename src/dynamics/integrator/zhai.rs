@@ -2,20 +2,39 @@
 //! evaluation and the divergence check of one step (the method is described in the parent
 //! module's doc).
 
-use super::system::{Dynamics, ImplicitDamper};
+use super::system::{CarriedState, Dynamics, ImplicitDamper};
 use crate::error::Error;
 
 /// Integrator parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZhaiParams {
     pub psi: f64,
+    /// With [`DamperScheme::Exponential`], ψ ≠ φ/2 (the rule reads gᵀa back from the two
+    /// weighted sums).
     pub phi: f64,
+    pub dampers: DamperScheme,
 }
 
 impl Default for ZhaiParams {
     fn default() -> Self {
-        ZhaiParams { psi: 0.5, phi: 0.5 }
+        ZhaiParams {
+            psi: 0.5,
+            phi: 0.5,
+            dampers: DamperScheme::BackwardEuler,
+        }
     }
+}
+
+/// How the step treats the motion along the declared stiff dampers (see the module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DamperScheme {
+    /// Exponential two-step rule: much more accurate along each damper (second order as
+    /// κΔt → 0). Not yet the default: see the module doc.
+    Exponential,
+    /// Backward Euler along each damper (the W-method P = (I + Δt c M⁻¹ggᵀ)⁻¹): stable, but
+    /// first order there; its error is an added mass Δt·c.
+    #[default]
+    BackwardEuler,
 }
 
 /// The integrator's state.
@@ -34,6 +53,12 @@ pub struct Zhai {
     av: Vec<f64>,
     /// gᵀM⁻¹g per implicit damper (scratch).
     gmg: Vec<f64>,
+    /// Velocities at the previous step start, kept where the dampers act.
+    v_prev: Vec<f64>,
+    /// Whether `v_prev` and `a_prev` hold a previous step of the present dampers.
+    damper_history: bool,
+    /// Each damper's rate κ = c gᵀM⁻¹g at the previous step.
+    damper_rates: Vec<f64>,
     /// The state ranges [start, end) that the implicit dampers touch (blocks and heads, sorted
     /// and merged), for the damper structure described by `damper_shape`.
     damper_cover: Vec<(usize, usize)>,
@@ -63,6 +88,9 @@ impl Zhai {
             ax: vec![0.0; n],
             av: vec![0.0; n],
             gmg: Vec::new(),
+            v_prev: vec![0.0; n],
+            damper_history: false,
+            damper_rates: Vec::new(),
             damper_cover: Vec::new(),
             damper_shape: Vec::new(),
             steps: 0,
@@ -165,6 +193,8 @@ impl Zhai {
             // the update uses them at once (the same operations, so the same numbers).
             if !Self::shape_matches(dampers, &self.damper_shape) {
                 (self.damper_shape, self.damper_cover) = Self::damper_cover(dampers);
+                self.damper_history = false;
+                self.damper_rates.clear();
             }
             let n = self.x.len();
             let mut done = 0;
@@ -192,20 +222,53 @@ impl Zhai {
                 done = end;
             }
             ImplicitDamper::inverse_masses(dampers, &self.inv_m, &mut self.gmg);
-            for (d, &gmg) in dampers.iter().zip(&self.gmg) {
-                d.apply_inverse_pair(dt, &self.inv_m, gmg, &mut self.ax, &mut self.av);
+            match self.params.dampers {
+                DamperScheme::Exponential => {
+                    let v_prev = (self.damper_history && psi != 0.0).then_some(&self.v_prev[..]);
+                    self.damper_rates.resize(dampers.len(), 0.0);
+                    for ((d, &gmg), rate) in dampers
+                        .iter()
+                        .zip(&self.gmg)
+                        .zip(self.damper_rates.iter_mut())
+                    {
+                        let kappa = d.c * gmg;
+                        // The two-step rule needs the previous step's N = gᵀa + κu with a
+                        // damper of the same kind: after a contact loss (κ was 0) or a jump of
+                        // κ by more than 2× (a landing impact), the rest N is held constant
+                        // for this one step instead of extrapolated from a different regime.
+                        let same_regime = *rate > 0.0 && (0.8..=1.25).contains(&(kappa / *rate));
+                        d.apply_exponential_pair(
+                            dt,
+                            &self.inv_m,
+                            gmg,
+                            (psi, phi),
+                            (&self.v, v_prev.filter(|_| same_regime)),
+                            &mut self.ax,
+                            &mut self.av,
+                        );
+                        *rate = kappa;
+                    }
+                }
+                DamperScheme::BackwardEuler => {
+                    for (d, &gmg) in dampers.iter().zip(&self.gmg) {
+                        d.apply_inverse_pair(dt, &self.inv_m, gmg, &mut self.ax, &mut self.av);
+                    }
+                }
             }
             for &(start, end) in &self.damper_cover {
-                for (((x, v), &ax), &av) in self.x[start..end]
+                for ((((x, v), vp), &ax), &av) in self.x[start..end]
                     .iter_mut()
                     .zip(self.v[start..end].iter_mut())
+                    .zip(self.v_prev[start..end].iter_mut())
                     .zip(&self.ax[start..end])
                     .zip(&self.av[start..end])
                 {
+                    *vp = *v;
                     *x += *v * dt + ax * dt2;
                     *v += av * dt;
                 }
             }
+            self.damper_history = true;
         }
     }
 
@@ -302,10 +365,13 @@ impl Zhai {
         }
         sys.after_step(
             self.t,
-            &mut self.x,
-            &mut self.v,
-            &mut self.a,
-            &mut self.a_prev,
+            CarriedState {
+                x: &mut self.x,
+                v: &mut self.v,
+                a: &mut self.a,
+                a_prev: &mut self.a_prev,
+                v_prev: &mut self.v_prev,
+            },
         );
         Ok(())
     }
@@ -368,9 +434,16 @@ mod tests {
 
     /// Largest |v|·dt over the last 100 of `steps` steps, from x = 1, v = 1/dt (a growing mode
     /// shows in the velocity; with ω = 0 the position only drifts to its rest).
-    fn late_amplitude(omega: f64, kappa: f64, implicit: bool, dt: f64, steps: usize) -> f64 {
-        let mut s = Oscillator::new(omega, kappa, implicit);
+    fn late_amplitude(
+        omega: f64,
+        kappa: f64,
+        scheme: Option<DamperScheme>,
+        dt: f64,
+        steps: usize,
+    ) -> f64 {
+        let mut s = Oscillator::new(omega, kappa, scheme.is_some());
         let mut z = Zhai::new(&mut s, dt, vec![1.0], vec![1.0 / dt]);
+        z.params.dampers = scheme.unwrap_or_default();
         z.runaway = vec![1e30];
         let mut late: f64 = 0.0;
         for i in 0..steps {
@@ -390,13 +463,67 @@ mod tests {
         // κΔt = 1.5 (the creep damper at 250 km/h), no spring: the explicit velocity update
         // z² − (1 − 1.5q) z − 0.5q = 0 has the root z = −1.69 at q = 1.5, an alternation that
         // grows 1.69× per step (10⁹¹ after 400 steps); the implicit one decays.
-        assert!(late_amplitude(0.0, 1.5 / dt, false, dt, 400) > 1e6);
-        for q in [0.5, 1.5, 5.0, 50.0, 1e4] {
-            for wh in [0.0, 0.5, 1.0, 1.5] {
-                let a = late_amplitude(wh / dt, q / dt, true, dt, 4000);
-                assert!(a <= 1.0 + 1e-9, "κΔt {q}, ωΔt {wh}: amplitude {a}");
+        assert!(late_amplitude(0.0, 1.5 / dt, None, dt, 400) > 1e6);
+        // Exponential: stable to ωΔt = 1 (twice the step rule's 0.5); backward Euler to 1.5.
+        for (scheme, wh_max) in [
+            (DamperScheme::Exponential, 1.0),
+            (DamperScheme::BackwardEuler, 1.5),
+        ] {
+            for q in [0.5, 1.5, 5.0, 50.0, 1e4] {
+                for wh in [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5] {
+                    if wh > wh_max {
+                        continue;
+                    }
+                    let a = late_amplitude(wh / dt, q / dt, Some(scheme), dt, 4000);
+                    assert!(
+                        a <= 1.0 + 1e-9,
+                        "{scheme:?}: κΔt {q}, ωΔt {wh}: amplitude {a}"
+                    );
+                }
             }
         }
+    }
+
+    /// Error of x at t = 0.02 s for the oscillator ω = 2π·200 Hz, κ = 1.6/Δt₀ (the creep
+    /// damper's rate at the automatic step Δt₀ = 4e-5 s: heavily overdamped), with the damper
+    /// declared, at step `dt`, started on its slow mode (x = 1, v = r₁), whose exact solution
+    /// is e^{r₁t}, r₁ = −κ/2 + √(κ²/4 − ω²) ≈ −ω²/κ.
+    fn slow_mode_error(scheme: DamperScheme, dt: f64) -> f64 {
+        let (omega, kappa) = (2.0 * std::f64::consts::PI * 200.0, 1.6 / 4e-5);
+        let r1 = -kappa / 2.0 + (kappa * kappa / 4.0 - omega * omega).sqrt();
+        let mut s = Oscillator::new(omega, kappa, true);
+        let mut z = Zhai::new(&mut s, dt, vec![1.0], vec![r1]);
+        z.params.dampers = scheme;
+        let t = 0.02;
+        for _ in 0..(t / dt).round() as usize {
+            z.step(&mut s).unwrap();
+        }
+        z.x[0] - (r1 * t).exp()
+    }
+
+    #[test]
+    fn along_a_stiff_damper_backward_euler_is_first_order_and_the_exponential_rule_better() {
+        // Backward Euler along the damper adds the mass Δt·c, which slows the slow mode's
+        // decay by O(Δt): halving the step halves the error (2.00 measured). The exponential
+        // rule is 8× more accurate at Δt₀ (κΔt = 1.6) and its order rises towards 2 as κΔt
+        // falls (ratios 2.2, 2.7, 3.2 measured: the position weights blend towards Zhai's
+        // with 1/(1 + κΔt), the price of stability at ωΔt up to 1).
+        let dt = 4e-5;
+        let err = |s, k: i32| slow_mode_error(s, dt / 2f64.powi(k));
+        let be: Vec<f64> = (0..3)
+            .map(|k| err(DamperScheme::BackwardEuler, k))
+            .collect();
+        let ex: Vec<f64> = (0..4).map(|k| err(DamperScheme::Exponential, k)).collect();
+        for k in 0..2 {
+            let r = be[k] / be[k + 1];
+            assert!((r - 2.0).abs() < 0.1, "backward Euler: ratio {r} ({be:?})");
+        }
+        assert!(ex[0].abs() < be[0].abs() / 6.0, "{ex:?} against {be:?}");
+        let ratios: Vec<f64> = (0..3).map(|k| ex[k] / ex[k + 1]).collect();
+        assert!(
+            ratios[0] > 2.05 && ratios[1] > ratios[0] && ratios[2] > 3.0,
+            "exponential: ratios {ratios:?} ({ex:?})"
+        );
     }
 
     #[test]
