@@ -737,19 +737,13 @@ fn merge_of_an_interval_sweep_writes_the_plan_that_plan_writes() {
         &["run-conditions", "sweep.json", "--store", "store"],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let r = run_in(
-        d.path(),
-        &[
-            "merge",
-            "sweep.json",
-            "--store",
-            "store",
-            "--out",
-            "merged",
-            "--junit",
-            "merged.xml",
-        ],
-    );
+    // The conditions file merged from the store into `out`, with further arguments.
+    let merge = |out: &str, extra: &[&str]| {
+        let mut args = vec!["merge", "sweep.json", "--store", "store", "--out", out];
+        args.extend_from_slice(extra);
+        run_in(d.path(), &args)
+    };
+    let r = merge("merged", &["--junit", "merged.xml"]);
     assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
     // JUnit: one suite per route, named <rule set>.<route>, with the rules of the conditions file.
     let xml = std::fs::read_to_string(d.path().join("merged.xml")).unwrap();
@@ -762,19 +756,7 @@ fn merge_of_an_interval_sweep_writes_the_plan_that_plan_writes() {
     assert!(merged.is_file(), "{}", r.stdout);
     // `--format json`: one JSON document on stdout (the lines go to stderr), per route the
     // checks as `check --format json` prints them and the plan's recommendation.
-    let j = run_in(
-        d.path(),
-        &[
-            "merge",
-            "sweep.json",
-            "--store",
-            "store",
-            "--out",
-            "merged-json",
-            "--format",
-            "json",
-        ],
-    );
+    let j = merge("merged-json", &["--format", "json"]);
     assert_eq!(j.code, 0, "{}{}", j.stdout, j.stderr);
     let doc: serde_json::Value = serde_json::from_str(&j.stdout).unwrap();
     let route = &doc["routes"][0];
@@ -783,19 +765,7 @@ fn merge_of_an_interval_sweep_writes_the_plan_that_plan_writes() {
     assert!(route["plan"]["recommended_interval_km"].as_f64().is_some());
     assert_eq!(doc["exit_code"], 0);
     // `--format markdown`: the plan in Markdown (its table), as `plan --format markdown` prints.
-    let m = run_in(
-        d.path(),
-        &[
-            "merge",
-            "sweep.json",
-            "--store",
-            "store",
-            "--out",
-            "merged-md",
-            "--format",
-            "markdown",
-        ],
-    );
+    let m = merge("merged-md", &["--format", "markdown"]);
     assert_eq!(m.code, 0, "{}{}", m.stdout, m.stderr);
     assert!(
         m.stdout.contains("# Maintenance plan: small-shard")
