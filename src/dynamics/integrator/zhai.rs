@@ -55,9 +55,8 @@ pub struct Zhai {
     gmg: Vec<f64>,
     /// Velocities at the previous step start, kept where the dampers act.
     v_prev: Vec<f64>,
-    /// Whether `v_prev` and `a_prev` hold a previous step of the present dampers.
-    damper_history: bool,
-    /// Each damper's rate κ = c gᵀM⁻¹g at the previous step.
+    /// Each damper's rate κ = c gᵀM⁻¹g at the previous step (0: no previous step of this
+    /// damper, or it was inactive; empty before the first exponential step).
     damper_rates: Vec<f64>,
     /// The state ranges [start, end) that the implicit dampers touch (blocks and heads, sorted
     /// and merged), for the damper structure described by `damper_shape`.
@@ -89,7 +88,6 @@ impl Zhai {
             av: vec![0.0; n],
             gmg: Vec::new(),
             v_prev: vec![0.0; n],
-            damper_history: false,
             damper_rates: Vec::new(),
             damper_cover: Vec::new(),
             damper_shape: Vec::new(),
@@ -193,7 +191,6 @@ impl Zhai {
             // the update uses them at once (the same operations, so the same numbers).
             if !Self::shape_matches(dampers, &self.damper_shape) {
                 (self.damper_shape, self.damper_cover) = Self::damper_cover(dampers);
-                self.damper_history = false;
                 self.damper_rates.clear();
             }
             let n = self.x.len();
@@ -224,7 +221,6 @@ impl Zhai {
             ImplicitDamper::inverse_masses(dampers, &self.inv_m, &mut self.gmg);
             match self.params.dampers {
                 DamperScheme::Exponential => {
-                    let v_prev = (self.damper_history && psi != 0.0).then_some(&self.v_prev[..]);
                     self.damper_rates.resize(dampers.len(), 0.0);
                     for ((d, &gmg), rate) in dampers
                         .iter()
@@ -233,20 +229,27 @@ impl Zhai {
                     {
                         let kappa = d.c * gmg;
                         // The two-step rule needs the previous step's N = gᵀa + κu with a
-                        // damper of the same kind: after a contact loss (κ was 0) or a jump of
-                        // κ by more than 2× (a landing impact), the rest N is held constant
-                        // for this one step instead of extrapolated from a different regime.
+                        // damper of the same kind: on the first step, after a contact loss (κ
+                        // was 0) or a change of κ by more than 25 % (a landing), the rest N is
+                        // held constant for this one step instead of extrapolated from another
+                        // regime. (On the paper's combined case κ changes by at most 8 % per
+                        // step; a 2× bound left 10 instead of 5 reference-route conditions
+                        // numerically unhealthy.)
                         let same_regime = *rate > 0.0 && (0.8..=1.25).contains(&(kappa / *rate));
                         d.apply_exponential_pair(
                             dt,
                             &self.inv_m,
                             gmg,
                             (psi, phi),
-                            (&self.v, v_prev.filter(|_| same_regime)),
+                            (&self.v, same_regime.then_some(&self.v_prev[..])),
                             &mut self.ax,
                             &mut self.av,
                         );
                         *rate = kappa;
+                    }
+                    // The next step's previous velocities (only this rule reads them).
+                    for &(start, end) in &self.damper_cover {
+                        self.v_prev[start..end].copy_from_slice(&self.v[start..end]);
                     }
                 }
                 DamperScheme::BackwardEuler => {
@@ -256,19 +259,16 @@ impl Zhai {
                 }
             }
             for &(start, end) in &self.damper_cover {
-                for ((((x, v), vp), &ax), &av) in self.x[start..end]
+                for (((x, v), &ax), &av) in self.x[start..end]
                     .iter_mut()
                     .zip(self.v[start..end].iter_mut())
-                    .zip(self.v_prev[start..end].iter_mut())
                     .zip(&self.ax[start..end])
                     .zip(&self.av[start..end])
                 {
-                    *vp = *v;
                     *x += *v * dt + ax * dt2;
                     *v += av * dt;
                 }
             }
-            self.damper_history = true;
         }
     }
 
