@@ -70,8 +70,25 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "report_io",
         ],
     ),
+    // uncertainty: the study over a route's samples, above route (the samples' reports) and
+    // rules (the rules judged over the samples); uncertainty → input, error: `check` reads a
+    // study and its samples' reports as it reads a report.
+    (
+        "uncertainty",
+        &[
+            "config",
+            "error",
+            "input",
+            "provenance",
+            "render",
+            "report",
+            "report_io",
+            "rules",
+        ],
+    ),
     // plan → config: the maintenance costs (`config::MaintenanceSpec`) are the plan's own input
-    // file, parsed and validated like every input file.
+    // file, parsed and validated like every input file. plan → uncertainty: `plan
+    // --uncertainty` judges every interval's rules over the samples as a study does.
     (
         "plan",
         &[
@@ -83,19 +100,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "report_io",
             "route",
             "rules",
-        ],
-    ),
-    // uncertainty: the study over a route's samples, above route (the samples' reports) and
-    // rules (the pass probabilities), beside plan.
-    (
-        "uncertainty",
-        &[
-            "config",
-            "provenance",
-            "render",
-            "report",
-            "report_io",
-            "rules",
+            "uncertainty",
         ],
     ),
     (

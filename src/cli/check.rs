@@ -1,4 +1,5 @@
-//! `axlelife check --rules FILE.yaml REPORT.json`: acceptance rules against a route report.
+//! `axlelife check --rules FILE.yaml REPORT.json`: acceptance rules against a route report, or
+//! over the samples of an uncertainty study (`STUDY/uncertainty.json`).
 //! Exit 0 when no error-severity rule fails (warnings are shown), 1 when one fails, 2 for an
 //! invalid rule file or report.
 
@@ -12,7 +13,8 @@ pub struct CheckArgs {
     /// Rule file (path, or built-in name: multiple-unit-guideline, reprofiling-planning, strict-example).
     #[arg(long)]
     pub rules: String,
-    /// Route report (`report.json`, schema_version 1).
+    /// Route report (`report.json`, schema_version 1), or an uncertainty study
+    /// (`uncertainty.json`, judged over its samples' reports in its `samples/` folder).
     pub report: PathBuf,
     /// Also write JUnit XML (one test case per rule × scope) to this file.
     #[arg(long)]
@@ -34,6 +36,9 @@ pub fn run(a: CheckArgs) -> crate::Result<u8> {
         crate::report_io::check_not_an_input(p, "--junit", &inputs)?;
     }
     let set = rules::load(&a.rules)?;
+    if is_study(&a.report) {
+        return check_study(&a, &set);
+    }
     let report = rules::read_report(&a.report)?;
     if !crate::report::verify::is_sealed(&report) {
         eprintln!(
@@ -51,6 +56,33 @@ pub fn run(a: CheckArgs) -> crate::Result<u8> {
         return print_outcome(&outcome, format, a.junit.as_deref());
     }
     check_and_print(&set, &report, format, a.junit.as_deref())
+}
+
+/// Whether `path` holds an uncertainty study (its `kind`), read cheaply; anything else is
+/// read as a report, with the report's own errors.
+fn is_study(path: &Path) -> bool {
+    #[derive(serde::Deserialize)]
+    struct KindOnly {
+        kind: Option<String>,
+    }
+    crate::input::read_text(path, crate::input::MAX_JSON_BYTES)
+        .ok()
+        .and_then(|t| serde_json::from_str::<KindOnly>(&t).ok())
+        .is_some_and(|k| k.kind.as_deref() == Some(crate::uncertainty::STUDY_KIND))
+}
+
+/// The rules judged over a study's samples (`crate::uncertainty::verdicts`).
+fn check_study(a: &CheckArgs, set: &RuleSet) -> crate::Result<u8> {
+    if a.baseline.is_some() {
+        return Err(crate::error::InputError::new(
+            "a study has no baseline: `--baseline` compares one report with another",
+        )
+        .field("--baseline")
+        .into());
+    }
+    let (_, reports) = crate::uncertainty::read_study(&a.report)?;
+    let outcome = crate::uncertainty::verdicts::evaluate(set, &reports)?;
+    print_outcome(&outcome, a.output.get().into(), a.junit.as_deref())
 }
 
 /// Evaluate, write the JUnit file if asked, print the table; returns the exit code. `run

@@ -68,7 +68,7 @@ pub fn run(a: ConditionsArgs) -> crate::Result<u8> {
         None => None,
     };
     if let Some(r) = &a.rules {
-        crate::rules::load(r)?;
+        crate::rules::load(r)?.refuse_study_rules("conditions", super::STUDY_REMEDY)?;
     }
     // Load every route first so that all bad inputs are reported before anything is written.
     let mut loaded = Vec::with_capacity(a.routes.len());

@@ -90,6 +90,9 @@ impl Setup {
             (None, Some(r)) => Some(crate::rules::load(r)?),
             (None, None) => None,
         };
+        if let Some(r) = &rules {
+            r.refuse_study_rules("merge", super::STUDY_REMEDY)?;
+        }
         if junit.is_some() && rules.is_none() {
             return Err(Error::Input(vec![crate::error::InputError::new(
                 "--junit needs rules: give --rules, or write the conditions file with \

@@ -108,6 +108,11 @@ pub struct CompletionsArgs {
     pub shell: clap_complete::Shell,
 }
 
+/// What to run for rules with `quantile` or `min_pass_probability` instead of a command that
+/// judges one report.
+pub(crate) const STUDY_REMEDY: &str = "use `axlelife uncertainty ROUTE --rules …`, or \
+    `axlelife check --rules … STUDY/uncertainty.json`";
+
 /// `0.1.0 (simulation-model revision N)`, N = [`crate::provenance::MODEL_REVISION`]: the
 /// revision decides whether cached conditions and committed reports match this build.
 pub fn version_text() -> &'static str {

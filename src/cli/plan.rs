@@ -56,6 +56,86 @@ pub struct PlanArgs {
     /// route's own `maintenance:` block (with a note).
     #[arg(long)]
     pub costs: Option<String>,
+    /// Judge the recommendation over the samples of the route's `uncertainty:` design (as
+    /// `axlelife uncertainty` does): rules with `quantile:` or `min_pass_probability:` are
+    /// judged at their statistic, plain rules at their worst sample; plan.json gets
+    /// `uncertainty` with every sample's own recommendation.
+    #[arg(long)]
+    pub uncertainty: bool,
+    /// With `--uncertainty`: number of samples (1–1024).
+    #[arg(long, default_value_t = 32, requires = "uncertainty")]
+    pub samples: usize,
+    /// With `--uncertainty`: seed of the design (default: the route's seed).
+    #[arg(long, requires = "uncertainty")]
+    pub seed: Option<u64>,
+}
+
+/// The samples of `plan --uncertainty`: the design and every sample's route and sweep.
+struct PlanStudy {
+    inputs: Vec<crate::config::uncertainty::UncertainInput>,
+    seed: u64,
+    values: Vec<Vec<f64>>,
+    sweeps: Vec<(route::RouteInputs, sweep::Sweep)>,
+}
+
+/// `--uncertainty`'s samples, checked before any simulation; None without the flag.
+fn plan_study(
+    a: &PlanArgs,
+    inputs: &route::RouteInputs,
+    intervals: &[f64],
+) -> crate::Result<Option<PlanStudy>> {
+    if !a.uncertainty {
+        return Ok(None);
+    }
+    if a.samples == 0 || a.samples > crate::uncertainty::MAX_SAMPLES {
+        return Err(
+            InputError::new(format!("must be 1–{}", crate::uncertainty::MAX_SAMPLES))
+                .field("--samples")
+                .value(a.samples)
+                .into(),
+        );
+    }
+    let spec = inputs.route.value.uncertainty.clone().ok_or_else(|| {
+        crate::config::field_error(
+            &inputs.route,
+            "uncertainty",
+            "absent",
+            "`plan --uncertainty` needs the route's uncertainty: block (inputs with their \
+             distributions)",
+        )
+    })?;
+    route::uncertain::check(inputs)?;
+    let seed = a.seed.unwrap_or(inputs.route.value.seed);
+    let values = crate::uncertainty::design(&spec.inputs, a.samples, seed);
+    let sweeps = route::uncertain::samples(inputs, &spec.inputs, &values)?
+        .into_iter()
+        .map(|s| sweep::expand_sweep(&s, intervals).map(|sw| (s, sw)))
+        .collect::<crate::Result<Vec<_>>>()?;
+    Ok(Some(PlanStudy {
+        inputs: spec.inputs,
+        seed,
+        values,
+        sweeps,
+    }))
+}
+
+/// The distinct conditions of the nominal sweep and every sample's, by id.
+fn all_conditions(
+    sw: &sweep::Sweep,
+    study: Option<&PlanStudy>,
+) -> (Vec<String>, Vec<route::condition::Condition>) {
+    let mut all = std::collections::BTreeMap::new();
+    let sweeps = std::iter::once(sw).chain(
+        study
+            .into_iter()
+            .flat_map(|s| s.sweeps.iter().map(|x| &x.1)),
+    );
+    for s in sweeps {
+        for (id, c) in s.ids.iter().zip(&s.conditions) {
+            all.entry(id.clone()).or_insert_with(|| c.clone());
+        }
+    }
+    all.into_iter().unzip()
 }
 
 /// `plan --dry-run` with `--format json|markdown`: the sweep.
@@ -77,6 +157,12 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
     let start = Instant::now();
     let threads = threads_or_cores(a.exec.threads)?;
     let rules = crate::rules::load(&a.rules)?;
+    if !a.uncertainty {
+        rules.refuse_study_rules(
+            "plan",
+            "add --uncertainty to judge them over the route's uncertainty design",
+        )?;
+    }
     let intervals = sweep::parse_intervals(&a.intervals_km, "--intervals-km")?;
     let mut inputs = route::load(&a.route)?;
     if let Some(p) = &a.from_measured {
@@ -85,6 +171,8 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
     route::print_warnings(&inputs);
     let costs = cost_source(&a, &inputs)?;
     let sw = sweep::expand_sweep(&inputs, &intervals)?;
+    let study = plan_study(&a, &inputs, &intervals)?;
+    let (ids, conditions) = all_conditions(&sw, study.as_ref());
     let name = inputs.route.value.name.clone();
     if a.dry_run {
         let sweep = DrySweep {
@@ -98,7 +186,7 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
                     polygon_states_km: p.expansion.nodes.iter().map(|n| n.mileage_km).collect(),
                 })
                 .collect(),
-            distinct_conditions: sw.conditions.len(),
+            distinct_conditions: ids.len(),
         };
         super::output_format::emit(
             a.output.get(),
@@ -134,20 +222,17 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         super::progress::Reporter::new(super::progress::Mode::detect(a.exec.quiet), "condition");
     // The longest interval uses every polygon state of the sweep: it names a failing condition.
     let last = sw.points.last().expect("at least one interval");
-    let (results, stats) = execute(&sw.conditions, &sw.ids, cache.as_ref(), threads, &bar)
+    let (results, stats) = execute(&conditions, &ids, cache.as_ref(), threads, &bar)
         .map_err(|e| super::run::with_segments(e, &last.inputs, &last.expansion))?;
     bar.finish();
-    let by_id: HashMap<&str, &ConditionResult> = sw
-        .ids
-        .iter()
-        .map(|s| s.as_str())
-        .zip(results.iter())
-        .collect();
-    let plan = plan::build::build_plan(
+    let by_id: HashMap<&str, &ConditionResult> =
+        ids.iter().map(|s| s.as_str()).zip(results.iter()).collect();
+    let nominal_rules = plan::uncertain::plain_rules(&rules);
+    let mut plan = plan::build::build_plan(
         &inputs,
         &sw,
         &intervals,
-        &rules,
+        &nominal_rules,
         &by_id,
         &stats,
         threads,
@@ -155,6 +240,31 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         a.interval_reports.then_some(out.as_path()),
         costs.as_ref(),
     )?;
+    if let Some(s) = &study {
+        plan::uncertain::apply(
+            &mut plan,
+            &rules,
+            &plan::uncertain::StudySweeps {
+                inputs: &s.inputs,
+                seed: s.seed,
+                values: &s.values,
+                sweeps: &s.sweeps,
+            },
+            &plan::uncertain::Execution {
+                by_id: &by_id,
+                stats: &stats,
+                threads,
+                start,
+            },
+            costs.as_ref(),
+        )?;
+        plan.conditions = ids.len();
+        plan.timing = stats.timing(
+            start.elapsed().as_secs_f64(),
+            threads,
+            std::env::args().collect(),
+        );
+    }
     write_and_print(&plan, &stats, &out, start, a.output.get())?;
     Ok(exit_code(&plan))
 }
@@ -256,6 +366,26 @@ pub(crate) fn write_and_print(
             r.replacement_km,
             r.failed_rules.join(", ")
         );
+    }
+    if let Some(u) = &plan.uncertainty {
+        println!(
+            "over the {} samples of the uncertainty design (the rows above: the route's own \
+             values):",
+            u.samples
+        );
+        println!(
+            "{:>12} {:>6} {:>18}  failed error rules",
+            "interval km", "passes", "samples recommend"
+        );
+        for (s, n) in u.intervals.iter().zip(&u.sample_recommendation_counts) {
+            println!(
+                "{:>12.0} {:>6} {:>18}  {}",
+                s.interval_km,
+                if s.passes { "yes" } else { "NO" },
+                n,
+                s.failed_rules.join(", ")
+            );
+        }
     }
     match plan.recommended_interval_km {
         Some(_) => println!("recommended interval: {}", plan.recommendation),

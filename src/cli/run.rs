@@ -140,6 +140,9 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         Some(r) => Some(crate::rules::load(r)?),
         None => None,
     };
+    if let Some(r) = &rules {
+        r.refuse_study_rules("run", super::STUDY_REMEDY)?;
+    }
     let inputs = route::load(&a.route)?;
     let exp = route::expand::expand(&inputs)?;
     route::print_warnings(&inputs);

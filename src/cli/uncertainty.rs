@@ -3,12 +3,14 @@
 //! inputs. Checks everything first (exit 2 before any simulation), simulates the distinct
 //! conditions of all samples once (through the cache: inputs that change only the life
 //! calculation simulate nothing new), aggregates each sample's report as `run` does, and writes
-//! uncertainty.json, uncertainty.md and uncertainty.html. Exit 0, 2 on errors.
+//! uncertainty.json, uncertainty.md, uncertainty.html and every sample's report
+//! (`samples/NNNN.json`). Exit 0; 1 when a rule given with `--rules` fails over the samples; 2
+//! on errors.
 
 use super::run::threads_or_cores;
 use crate::error::InputError;
 use crate::route::{self, uncertain};
-use crate::uncertainty::{self, stats, StudyInputs};
+use crate::uncertainty::{self, StudyInputs};
 use clap::Args;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -27,7 +29,9 @@ pub struct UncertaintyArgs {
     /// Seed of the design (default: the route's seed).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Acceptance rules (path or built-in name): each rule's pass probability over the samples.
+    /// Acceptance rules (path or built-in name), judged over the samples (plain rules at the
+    /// worst sample, `quantile:` and `min_pass_probability:` rules at their statistic): exit 1
+    /// when an error-severity rule fails.
     #[arg(long)]
     pub rules: Option<String>,
     /// Output folder (a directory, created if missing; default
@@ -67,29 +71,9 @@ fn check_args(a: &UncertaintyArgs) -> crate::Result<()> {
     }
 }
 
-/// The inputs' values at every point of a seeded Latin hypercube, `values[sample][input]`.
-fn design_values(
-    inputs: &[crate::config::uncertainty::UncertainInput],
-    n: usize,
-    seed: u64,
-) -> Vec<Vec<f64>> {
-    stats::latin_hypercube(n, inputs.len(), seed)
-        .iter()
-        .map(|u| {
-            inputs
-                .iter()
-                .zip(u)
-                .map(|(x, &p)| stats::value_at(x, p))
-                .collect()
-        })
-        .collect()
-}
-
 type Samples = Vec<(route::RouteInputs, route::expand::Expansion)>;
 
-/// Every sample's route inputs and expansion, and the union of their conditions by id; a
-/// sample whose values together are not a valid route is a located error at the route's
-/// `uncertainty.inputs`.
+/// Every sample's route inputs and expansion, and the union of their conditions by id.
 fn build_samples(
     base: &route::RouteInputs,
     inputs: &[crate::config::uncertainty::UncertainInput],
@@ -97,15 +81,7 @@ fn build_samples(
 ) -> crate::Result<(Samples, BTreeMap<String, route::condition::Condition>)> {
     let mut samples = Vec::with_capacity(values.len());
     let mut all = BTreeMap::new();
-    for v in values {
-        let sample = uncertain::with_values(base, inputs, v).map_err(|e| {
-            crate::config::field_error(
-                &base.route,
-                "uncertainty.inputs",
-                format!("sample {}", samples.len() + 1),
-                format!("the inputs' values together are not a valid route: {e}"),
-            )
-        })?;
+    for sample in uncertain::samples(base, inputs, values)? {
         let exp = route::expand::expand(&sample)?;
         for (id, c) in exp.ids.iter().zip(&exp.conditions) {
             all.entry(id.clone()).or_insert_with(|| c.clone());
@@ -131,7 +107,7 @@ pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
     })?;
     uncertain::check(&base)?;
     let seed = a.seed.unwrap_or(base.route.value.seed);
-    let values = design_values(&spec.inputs, a.samples, seed);
+    let values = uncertainty::design(&spec.inputs, a.samples, seed);
     let (samples, all) = build_samples(&base, &spec.inputs, &values)?;
     let name = base.route.value.name.clone();
     let out = a
@@ -156,7 +132,9 @@ pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
                 .iter()
                 .map(|id| by_id[id.as_str()].clone())
                 .collect();
-            route::aggregate::aggregate(inputs, exp, &res, &stats, threads, 0.0)
+            let mut r = route::aggregate::aggregate(inputs, exp, &res, &stats, threads, 0.0)?;
+            crate::report::verify::seal(&mut r);
+            Ok(r)
         })
         .collect::<crate::Result<Vec<_>>>()?;
     let design_km = base.route.value.service.design_km();
@@ -177,7 +155,7 @@ pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
         },
         &reports,
     )?;
-    uncertainty::render::write_all(&study, design_km, &out)?;
+    uncertainty::render::write_all(&study, &reports, design_km, &out)?;
     super::output_format::emit(
         a.output.get(),
         &format!("Uncertainty study of {name}"),
@@ -185,10 +163,14 @@ pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
         || {
             println!("{}", uncertainty::render::markdown(&study, design_km));
             println!(
-                "wrote {}/uncertainty.json, uncertainty.md, uncertainty.html",
+                "wrote {}/uncertainty.json, uncertainty.md, uncertainty.html and samples/ (one \
+                 report per sample)",
                 out.display()
             );
         },
     )?;
-    Ok(super::EXIT_OK)
+    Ok(study
+        .verdicts
+        .as_ref()
+        .map_or(super::EXIT_OK, |v| v.exit_code))
 }

@@ -83,9 +83,45 @@ fn add_costs(
     Ok(cheapest.1)
 }
 
-/// Per interval, aggregate the route report from the simulated results (`by_id`, every id of
-/// the sweep) exactly as `run` does, evaluate the rules, and assemble the plan. With
-/// `interval_reports`, each interval's full report is also written to
+/// Per interval of the sweep, the route report aggregated from the simulated results (`by_id`,
+/// every id of the sweep) exactly as `run` aggregates it.
+pub fn interval_reports(
+    sw: &sweep::Sweep,
+    by_id: &HashMap<&str, &ConditionResult>,
+    stats: &ExecutionStats,
+    threads: usize,
+    start: Instant,
+) -> crate::Result<Vec<crate::report::Report>> {
+    sw.points
+        .iter()
+        .map(|p| {
+            let res = p
+                .expansion
+                .ids
+                .iter()
+                .map(|id| {
+                    by_id.get(id.as_str()).map(|r| (*r).clone()).ok_or_else(|| {
+                        crate::Error::Other(format!(
+                            "interval {:.0} km needs condition {id}, which has no result",
+                            p.interval_km
+                        ))
+                    })
+                })
+                .collect::<crate::Result<Vec<_>>>()?;
+            route::aggregate::aggregate(
+                &p.inputs,
+                &p.expansion,
+                &res,
+                stats,
+                threads,
+                start.elapsed().as_secs_f64(),
+            )
+        })
+        .collect()
+}
+
+/// Per interval, aggregate the route report ([`interval_reports`]), evaluate the rules, and
+/// assemble the plan. With `interval_reports`, each interval's full report is also written to
 /// `<dir>/intervals/<km>/`. Shared by `plan` and `merge`.
 #[allow(clippy::too_many_arguments)]
 pub fn build_plan(
@@ -100,43 +136,43 @@ pub fn build_plan(
     interval_reports: Option<&Path>,
     costs: Option<&CostSource>,
 ) -> crate::Result<Plan> {
+    let reports = self::interval_reports(sw, by_id, stats, threads, start)?;
+    if let Some(dir) = interval_reports {
+        for (p, report) in sw.points.iter().zip(&reports) {
+            crate::report::write_all(
+                report,
+                &dir.join("intervals").join(format!("{:.0}", p.interval_km)),
+            )?;
+        }
+    }
+    plan_from_reports(
+        inputs, sw, intervals, rules, &reports, stats, threads, start, costs,
+    )
+}
+
+/// The plan from every interval's report (order of the sweep's points).
+#[allow(clippy::too_many_arguments)]
+pub fn plan_from_reports(
+    inputs: &route::RouteInputs,
+    sw: &sweep::Sweep,
+    intervals: &[f64],
+    rules: &crate::rules::RuleSet,
+    reports: &[crate::report::Report],
+    stats: &ExecutionStats,
+    threads: usize,
+    start: Instant,
+    costs: Option<&CostSource>,
+) -> crate::Result<Plan> {
     let name = inputs.route.value.name.clone();
     let (rel_pct, rel_source) =
         super::replacement_reliability(rules, inputs.route.value.reliability_pct);
     let mut rows = Vec::with_capacity(sw.points.len());
     let mut seeds = BTreeSet::new();
-    for p in &sw.points {
-        let res = p
-            .expansion
-            .ids
-            .iter()
-            .map(|id| {
-                by_id.get(id.as_str()).map(|r| (*r).clone()).ok_or_else(|| {
-                    crate::Error::Other(format!(
-                        "interval {:.0} km needs condition {id}, which has no result",
-                        p.interval_km
-                    ))
-                })
-            })
-            .collect::<crate::Result<Vec<_>>>()?;
-        let report = route::aggregate::aggregate(
-            &p.inputs,
-            &p.expansion,
-            &res,
-            stats,
-            threads,
-            start.elapsed().as_secs_f64(),
-        )?;
+    for (p, report) in sw.points.iter().zip(reports) {
         seeds.extend(report.seeds.iter().copied());
-        let outcome = crate::rules::evaluate(rules, &report)?;
-        if let Some(dir) = interval_reports {
-            crate::report::write_all(
-                &report,
-                &dir.join("intervals").join(format!("{:.0}", p.interval_km)),
-            )?;
-        }
+        let outcome = crate::rules::evaluate(rules, report)?;
         rows.push(super::interval_result(
-            &report,
+            report,
             rules,
             &outcome,
             &p.expansion.nodes,
@@ -195,6 +231,7 @@ pub fn build_plan(
                     .into(),
             }),
         costs: plan_costs,
+        uncertainty: None,
         timing: stats.timing(
             start.elapsed().as_secs_f64(),
             threads,

@@ -13,6 +13,7 @@
 pub mod build;
 pub mod cost;
 pub mod render;
+pub mod uncertain;
 
 use crate::error::Error;
 use crate::report::Report;
@@ -77,6 +78,11 @@ pub struct Plan {
     /// The maintenance costs behind `intervals[].cost_per_km`; absent without costs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub costs: Option<PlanCosts>,
+    /// `plan --uncertainty`: the recommendation is judged over the samples of the route's
+    /// uncertainty design ([`uncertain`]); the rows stay the route's own values. Absent
+    /// otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<uncertain::PlanUncertainty>,
     /// Run-dependent fields, not covered by byte identity.
     pub timing: crate::report::Timing,
 }

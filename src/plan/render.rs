@@ -73,6 +73,14 @@ pub fn markdown(p: &Plan) -> String {
         );
         s.push_str(&cost_table(p).markdown());
     }
+    if let Some(u) = &p.uncertainty {
+        let _ = writeln!(
+            s,
+            "\n## Over the uncertainty design\n\n{}\n",
+            study_summary(u)
+        );
+        s.push_str(&study_table(u).markdown());
+    }
     let _ = writeln!(s, "\n## Rule margins (smallest over each rule's scopes)\n");
     s.push_str(&margin_table(p).markdown());
     let _ = writeln!(s, "\n## Polygon states over the cycle\n");
@@ -172,6 +180,15 @@ pub fn html(p: &Plan) -> String {
         body.push_str(&diameter_plot(p));
     }
     body.push_str(&utilisation_plot(p, &marker()));
+    if let Some(u) = &p.uncertainty {
+        let _ = write!(
+            body,
+            "<h2>Over the uncertainty design</h2><p>{}</p>{}{}",
+            esc(&study_summary(u)),
+            study_plot(u, &marker()),
+            study_table(u).html()
+        );
+    }
     let _ = write!(body, "<h2>Intervals</h2>{}", interval_table(p).html());
     if p.costs.is_some() {
         let _ = write!(body, "<h2>Cost per car-km</h2>{}", cost_table(p).html());
@@ -183,6 +200,84 @@ pub fn html(p: &Plan) -> String {
         crate::report::html::STYLE,
         body
     )
+}
+
+/// The uncertainty design in words: samples, inputs, and where the samples' own
+/// recommendations fall.
+fn study_summary(u: &super::uncertain::PlanUncertainty) -> String {
+    let inputs: Vec<&str> = u.inputs.iter().map(|i| i.path.as_str()).collect();
+    let nominal = u.nominal_recommended_interval_km.map_or_else(
+        || "no interval passes".to_string(),
+        |km| format!("{} km", crate::render::number::fixed(km, 0)),
+    );
+    format!(
+        "{} samples ({} design, seed {}) over {}. The rules are judged over the samples at every \
+         interval (a plain rule at its worst sample, `quantile` at its percentile, \
+         `min_pass_probability` by the share of passing samples); the rows above are the \
+         route's own values, whose recommendation would be {nominal}. Each sample's own \
+         recommendation (its rules read as plain rules): {} of {} samples have none feasible.",
+        u.samples,
+        u.method,
+        u.seed,
+        inputs.join(", "),
+        u.samples_with_none_feasible,
+        u.samples
+    )
+}
+
+fn study_table(u: &super::uncertain::PlanUncertainty) -> RenderTable {
+    let r = Align::Right;
+    let mut t = RenderTable::new(&[
+        ("interval km", r),
+        ("passes over the samples", Align::Left),
+        ("failed error rules", Align::Left),
+        ("least likely rule (pass probability)", Align::Left),
+        ("samples recommending it", r),
+    ]);
+    for (s, n) in u.intervals.iter().zip(&u.sample_recommendation_counts) {
+        let least = s
+            .rules
+            .iter()
+            .min_by(|a, b| a.pass_probability.total_cmp(&b.pass_probability))
+            .map_or_else(String::new, |x| {
+                format!("{} ({:.1} %)", x.rule_id, 100.0 * x.pass_probability)
+            });
+        t.row(vec![
+            cell(crate::render::number::fixed(s.interval_km, 0)),
+            cell(if s.passes { "yes" } else { "NO" }),
+            cell(s.failed_rules.join(", ")),
+            cell(least),
+            cell(format!(
+                "{n} ({:.1} %)",
+                100.0 * *n as f64 / u.samples.max(1) as f64
+            )),
+        ]);
+    }
+    t
+}
+
+/// Share of the samples whose own recommendation is each interval, the study's recommendation
+/// marked.
+fn study_plot(u: &super::uncertain::PlanUncertainty, marker: &[Ref]) -> String {
+    let pts: Vec<(f64, f64)> = u
+        .intervals
+        .iter()
+        .zip(&u.sample_recommendation_counts)
+        .map(|(s, n)| {
+            (
+                s.interval_km / 1e3,
+                100.0 * *n as f64 / u.samples.max(1) as f64,
+            )
+        })
+        .collect();
+    plot::line_plot(
+        "Where the samples' own recommendations fall",
+        &Axis::linear("reprofiling interval, 1000 km"),
+        &Axis::linear("samples recommending the interval, %"),
+        &[Line::new("share of samples", pts, 0).mark(Mark::Circle)],
+        marker,
+    )
+    .html("plot-study")
 }
 
 /// Cost per car-km against the interval, stacked by component (each line the sum of the

@@ -7,6 +7,8 @@ use serde::{Deserialize, Serialize};
 pub const SCHEMA_VERSION: u32 = 1;
 /// Value of `plan.json`'s `kind` (so that a plan given where a report is expected, or the reverse, is refused clearly).
 pub const PLAN_KIND: &str = "axlelife-maintenance-plan";
+/// `kind` of uncertainty.json (`axlelife uncertainty`).
+pub const STUDY_KIND: &str = "axlelife-uncertainty";
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]

@@ -46,6 +46,29 @@ pub fn with_values(
     Ok(r)
 }
 
+/// The route at every sample of `values` ([`with_values`]); a sample whose values together are
+/// not a valid route is an error located at the route's `uncertainty.inputs`.
+pub fn samples(
+    base: &RouteInputs,
+    inputs: &[UncertainInput],
+    values: &[Vec<f64>],
+) -> Result<Vec<RouteInputs>, Error> {
+    values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            with_values(base, inputs, v).map_err(|e| {
+                crate::config::field_error(
+                    &base.route,
+                    "uncertainty.inputs",
+                    format!("sample {}", i + 1),
+                    format!("the inputs' values together are not a valid route: {e}"),
+                )
+            })
+        })
+        .collect()
+}
+
 /// Set `path` to `x`; returns which component changed (route, vehicle, bearing, track).
 fn set(r: &mut RouteInputs, path: &str, x: f64) -> Result<usize, String> {
     match path {

@@ -126,14 +126,7 @@ pub fn evaluate_with_baseline(
     for rule in &rules.rules {
         match evaluate_rule(rule, report, baseline) {
             Ok(mut c) => checks.append(&mut c),
-            Err(msg) => {
-                let mut e =
-                    InputError::new(format!("rule `{}`: {msg}", rule.id)).in_file(&rules.origin);
-                if let Some((l, c)) = rule.location {
-                    e = e.at(l, c);
-                }
-                errors.push(e);
-            }
+            Err(msg) => errors.push(rule_error(rules, rule, &msg)),
         }
     }
     if !errors.is_empty() {
@@ -152,6 +145,13 @@ fn evaluate_rule(
     report: &Report,
     baseline: Option<&Report>,
 ) -> Result<Vec<Check>, String> {
+    if let Some(stat) = rule.study {
+        return Err(format!(
+            "`{stat}` judges the metric over the samples of an uncertainty study, and one \
+             report has one value: check the study (`axlelife check --rules R \
+             STUDY/uncertainty.json`, or `axlelife uncertainty ROUTE --rules R`)"
+        ));
+    }
     let values = target_values(rule, report)?;
     let values = match (rule.baseline, baseline) {
         (None, _) => values,
@@ -202,27 +202,43 @@ fn evaluate_rule(
             out
         }
     };
-    let values = match rule.scope {
+    Ok(pick_worst(rule, values)
+        .into_iter()
+        .map(|(target, value)| judge(rule, target, value))
+        .collect())
+}
+
+/// The (target, value) pairs a rule judges in one report: every target of its scope, or the
+/// worst one for a `worst_*` scope. (No baseline: the values of the metric itself.)
+pub fn scoped_values(rule: &Rule, report: &Report) -> Result<Vec<(String, f64)>, String> {
+    target_values(rule, report).map(|v| pick_worst(rule, v))
+}
+
+/// A `worst_*` scope's one target (the smallest value for `min`, the largest for `max`); the
+/// values unchanged for other scopes.
+fn pick_worst(rule: &Rule, values: Vec<(String, f64)>) -> Vec<(String, f64)> {
+    match rule.scope {
         Scope::WorstBearing | Scope::WorstRow => {
             // Strict comparison keeps the first of equal values (deterministic).
             let mut worst = values[0].clone();
             for (t, v) in &values[1..] {
-                let worse = match rule.comparator {
-                    Comparator::Min => *v < worst.1,
-                    Comparator::Max => *v > worst.1,
-                };
-                if worse {
+                if rule.comparator.is_worse(*v, worst.1) {
                     worst = (t.clone(), *v);
                 }
             }
             vec![worst]
         }
         _ => values,
-    };
-    Ok(values
-        .into_iter()
-        .map(|(target, value)| judge(rule, target, value))
-        .collect())
+    }
+}
+
+/// The error of a rule that cannot be evaluated, located at the rule in its file.
+pub fn rule_error(rules: &RuleSet, rule: &Rule, msg: &str) -> InputError {
+    let mut e = InputError::new(format!("rule `{}`: {msg}", rule.id)).in_file(&rules.origin);
+    if let Some((l, c)) = rule.location {
+        e = e.at(l, c);
+    }
+    e
 }
 
 /// (target label, value) for every target of the rule's scope, in report order (before a
@@ -301,11 +317,23 @@ fn target_values(rule: &Rule, report: &Report) -> Result<Vec<(String, f64)>, Str
 }
 
 fn judge(rule: &Rule, target: String, value: f64) -> Check {
-    let (ok, signed) = match rule.comparator {
-        Comparator::Min => (value >= rule.limit, value - rule.limit),
-        Comparator::Max => (value <= rule.limit, rule.limit - value),
+    judge_against(rule, target, value, rule.comparator, rule.limit)
+}
+
+/// The check of `value` at `target` against `comparator` `limit` (the rule's own, or a study's
+/// pass probability), with the rule's severity, metric label and source.
+pub fn judge_against(
+    rule: &Rule,
+    target: String,
+    value: f64,
+    comparator: Comparator,
+    limit: f64,
+) -> Check {
+    let (ok, signed) = match comparator {
+        Comparator::Min => (value >= limit, value - limit),
+        Comparator::Max => (value <= limit, limit - value),
     };
-    let margin_pct = (rule.limit != 0.0).then(|| signed / rule.limit.abs() * 100.0);
+    let margin_pct = (limit != 0.0).then(|| signed / limit.abs() * 100.0);
     let verdict = match (ok, rule.severity) {
         (true, _) => Verdict::Pass,
         (false, Severity::Error) => Verdict::Fail,
@@ -326,8 +354,8 @@ fn judge(rule: &Rule, target: String, value: f64) -> Check {
         scope: rule.scope.to_string(),
         target,
         value,
-        comparator: rule.comparator,
-        limit: rule.limit,
+        comparator,
+        limit,
         margin_pct,
         verdict,
         source: rule.source.clone(),

@@ -21,12 +21,13 @@ pub mod report_file;
 pub mod spec;
 
 pub use evaluate::{
-    evaluate, evaluate_with_baseline, exceedance, Check, Outcome, Summary, Verdict,
+    evaluate, evaluate_with_baseline, exceedance, judge_against, rule_error, scoped_values, Check,
+    Outcome, Summary, Verdict,
 };
 pub use junit::{junit_xml, junit_xml_routes, write_junit};
 pub use render::{render, Format};
 pub use report_file::{read_report, report_from_str};
 pub use spec::{
     load, parse, BaselineLimit, Comparator, Metric, MetricName, Per, Rule, RuleFile, RuleSet,
-    Scope, Severity, RULES_VERSION,
+    Scope, Severity, StudyStatistic, RULES_VERSION,
 };

@@ -25,7 +25,7 @@ pub fn report_from_str(text: &str, origin: &Path) -> Result<Report, Error> {
         .in_file(origin)
         .into());
     }
-    if let Some(e) = maintenance_plan(text, origin) {
+    if let Some(e) = not_a_report(text, origin) {
         return Err(e);
     }
     if !text.trim_start().starts_with('{') {
@@ -181,14 +181,25 @@ fn json_path_at(text: &str, line: usize, column: usize) -> Option<String> {
     (!path.is_empty()).then_some(path)
 }
 
-/// A maintenance plan (`plan.json`) given where a report is expected: say so, instead of the
-/// message about the first field a report has and a plan lacks.
-fn maintenance_plan(text: &str, origin: &Path) -> Option<Error> {
+/// A maintenance plan (`plan.json`) or an uncertainty study given where a report is expected:
+/// say so, instead of the message about the first field a report has and they lack.
+fn not_a_report(text: &str, origin: &Path) -> Option<Error> {
     #[derive(Deserialize)]
     struct KindOnly {
         kind: Option<String>,
     }
     let k: KindOnly = serde_json::from_str(text).ok()?;
+    if k.kind.as_deref() == Some(crate::report::STUDY_KIND) {
+        return Some(
+            InputError::new(
+                "this is an uncertainty study (uncertainty.json, from `axlelife uncertainty`), \
+                 not a route report: `check --rules R` judges it over its samples; each \
+                 sample's own report is in its samples/ folder",
+            )
+            .in_file(origin)
+            .into(),
+        );
+    }
     (k.kind.as_deref() == Some(crate::report::PLAN_KIND)).then(|| {
         InputError::new(
             "this is a maintenance plan (plan.json, from `axlelife plan`), not a route report: \

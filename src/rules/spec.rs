@@ -102,6 +102,14 @@ pub struct RuleSpec {
     /// `exceedance_cycles` only: cycles per 1000 km or over the design life.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub per: Option<Per>,
+    /// Uncertainty studies only: judge the metric at this percentile of its values over the
+    /// samples (5 → the 5th percentile), in [0, 100].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quantile: Option<f64>,
+    /// Uncertainty studies only: the rule must pass in at least this share of the samples, in
+    /// (0, 1].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_pass_probability: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -510,6 +518,50 @@ impl RuleSpec {
                 v.fail("per", m, "only `exceedance_cycles` takes it");
             }
         }
+        self.check_study_statistic(v);
+    }
+
+    /// `quantile` and `min_pass_probability`: one at most, in range, and not on a change
+    /// against a baseline (a study has no baseline).
+    fn check_study_statistic(&self, v: &mut Validator) {
+        if let Some(q) = self.quantile {
+            if v.finite("quantile", q) && !(0.0..=100.0).contains(&q) {
+                v.fail(
+                    "quantile",
+                    q,
+                    "must be a percentile in [0, 100] (5 → the 5th percentile)",
+                );
+            }
+        }
+        if let Some(p) = self.min_pass_probability {
+            if v.finite("min_pass_probability", p) && !(p > 0.0 && p <= 1.0) {
+                v.fail("min_pass_probability", p, "must be a probability in (0, 1]");
+            }
+        }
+        if self.quantile.is_some() && self.min_pass_probability.is_some() {
+            v.fail(
+                "min_pass_probability",
+                &self.id,
+                "give either `quantile` or `min_pass_probability`, not both (write two rules)",
+            );
+        }
+        let baseline =
+            self.max_drop_pct_vs_baseline.is_some() || self.max_rise_pct_vs_baseline.is_some();
+        if baseline {
+            for (name, given) in [
+                ("quantile", self.quantile.is_some()),
+                ("min_pass_probability", self.min_pass_probability.is_some()),
+            ] {
+                if given {
+                    v.fail(
+                        name,
+                        &self.id,
+                        "a change against a baseline is checked on one report, not over an \
+                         uncertainty study's samples",
+                    );
+                }
+            }
+        }
     }
 }
 
@@ -549,6 +601,14 @@ pub enum Comparator {
 }
 
 impl Comparator {
+    /// `a` is worse than `b`: smaller for a lower limit, larger for an upper one.
+    pub fn is_worse(self, a: f64, b: f64) -> bool {
+        match self {
+            Comparator::Min => a < b,
+            Comparator::Max => a > b,
+        }
+    }
+
     pub fn symbol(self) -> &'static str {
         match self {
             Comparator::Min => "≥",
@@ -636,6 +696,27 @@ pub struct Rule {
     /// The limit is on the change against a baseline report (`comparator` is then `Max` and
     /// `limit` the percentage).
     pub baseline: Option<BaselineLimit>,
+    /// How an uncertainty study judges the rule; `None`: a plain rule (every sample).
+    pub study: Option<StudyStatistic>,
+}
+
+/// How a rule is judged over the samples of an uncertainty study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StudyStatistic {
+    /// `quantile: q`: the metric's q-th percentile over the samples against the limit.
+    Quantile(f64),
+    /// `min_pass_probability: p`: the share of samples in which the rule passes, at least p.
+    PassProbability(f64),
+}
+
+impl fmt::Display for StudyStatistic {
+    /// As written in the rule file: `quantile: 5`, `min_pass_probability: 0.95`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StudyStatistic::Quantile(q) => write!(f, "quantile: {q}"),
+            StudyStatistic::PassProbability(p) => write!(f, "min_pass_probability: {p}"),
+        }
+    }
 }
 
 /// A validated rule file, ready to evaluate.
@@ -646,6 +727,36 @@ pub struct RuleSet {
     /// File the rules came from (repository path for a built-in).
     pub origin: PathBuf,
     pub rules: Vec<Rule>,
+}
+
+impl RuleSet {
+    /// An error naming every rule with `quantile` or `min_pass_probability`, for a command
+    /// (`command`) that judges one report: checked before any simulation. `remedy` says what
+    /// to run instead.
+    pub fn refuse_study_rules(&self, command: &str, remedy: &str) -> Result<(), Error> {
+        let errors: Vec<crate::error::InputError> = self
+            .rules
+            .iter()
+            .filter_map(|r| {
+                let stat = r.study?;
+                let mut e = crate::error::InputError::new(format!(
+                    "rule `{}` has `{stat}`, which judges the samples of an uncertainty study; \
+                     `{command}` judges one report: {remedy}",
+                    r.id
+                ))
+                .in_file(&self.origin);
+                if let Some((l, c)) = r.location {
+                    e = e.at(l, c);
+                }
+                Some(e)
+            })
+            .collect();
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::Input(errors))
+        }
+    }
 }
 
 /// Load a rule file by path or built-in name (`multiple-unit-guideline`, `reprofiling-planning`,
@@ -721,6 +832,11 @@ fn resolve(file: &RuleFile, origin: PathBuf, text: &str) -> RuleSet {
                 source: r.source.clone(),
                 location: locator.locate(&format!("rules[{i}]")),
                 baseline,
+                study: match (r.quantile, r.min_pass_probability) {
+                    (Some(q), _) => Some(StudyStatistic::Quantile(q)),
+                    (None, Some(p)) => Some(StudyStatistic::PassProbability(p)),
+                    (None, None) => None,
+                },
             }
         })
         .collect();

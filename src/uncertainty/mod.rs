@@ -9,13 +9,14 @@
 
 pub mod render;
 pub mod stats;
+pub mod verdicts;
 
 use crate::report::Report;
-use crate::rules::{RuleSet, Verdict};
+use crate::rules::RuleSet;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-pub const STUDY_KIND: &str = "axlelife-uncertainty";
+pub use crate::report::STUDY_KIND;
 pub const STUDY_SCHEMA_VERSION: u32 = 1;
 /// Most samples of one study.
 pub const MAX_SAMPLES: usize = 1024;
@@ -40,6 +41,13 @@ pub struct Study {
     /// Each rule's pass probability over the samples (with `--rules`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rules: Vec<RuleProbability>,
+    /// The rules judged over the samples ([`verdicts`]: plain rules at the worst sample,
+    /// `quantile` and `min_pass_probability` rules at their statistic); with `--rules`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verdicts: Option<crate::report::Verdicts>,
+    /// Every sample's sealed report, written beside uncertainty.json, so that `check` judges
+    /// any rule file over the study later.
+    pub sample_reports: Vec<SampleReport>,
     /// Every sample: its input values (order of `inputs`) and headline figures.
     pub sample_table: Vec<Sample>,
     /// Distinct conditions simulated or read for the whole study.
@@ -92,6 +100,21 @@ pub struct RuleProbability {
     pub pass_probability: f64,
 }
 
+/// Where a sample's report is and what it holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SampleReport {
+    /// Path relative to the folder of uncertainty.json (`samples/0001.json`).
+    pub file: String,
+    /// The report's `content_digest`: `check` refuses a file that is not this report.
+    pub content_digest: String,
+}
+
+/// The file name of sample `i` (0-based) in the study folder.
+pub fn sample_file(i: usize) -> String {
+    format!("samples/{:04}.json", i + 1)
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Sample {
@@ -102,6 +125,24 @@ pub struct Sample {
     pub worst_l10_rainflow_km: f64,
     /// Every bearing's raceway L10 in this sample (order of `bearings`), km.
     pub bearing_l10_km: Vec<f64>,
+}
+
+/// The inputs' values at every point of a seeded Latin hypercube, `values[sample][input]`.
+pub fn design(
+    inputs: &[crate::config::uncertainty::UncertainInput],
+    n: usize,
+    seed: u64,
+) -> Vec<Vec<f64>> {
+    stats::latin_hypercube(n, inputs.len(), seed)
+        .iter()
+        .map(|u| {
+            inputs
+                .iter()
+                .zip(u)
+                .map(|(x, &p)| stats::value_at(x, p))
+                .collect()
+        })
+        .collect()
 }
 
 fn spread(v: &[f64]) -> Spread {
@@ -126,7 +167,8 @@ pub struct StudyInputs<'a> {
     pub timing: crate::report::Timing,
 }
 
-/// The study from every sample's report (same order as `values`).
+/// The study from every sample's report (same order as `values`); the reports must be sealed
+/// ([`crate::report::verify::seal`]), as they are written beside the study.
 pub fn summarise(s: StudyInputs, reports: &[Report]) -> crate::Result<Study> {
     let n_bearings = reports.first().map_or(0, |r| r.bearings.len());
     let column = |b: usize, f: &dyn Fn(&crate::report::BearingReport) -> f64| -> Vec<f64> {
@@ -172,10 +214,28 @@ pub fn summarise(s: StudyInputs, reports: &[Report]) -> crate::Result<Study> {
             }
         })
         .collect();
-    let rules = match s.rules {
-        Some(set) => rule_probabilities(set, reports)?,
-        None => Vec::new(),
+    let (rules, verdicts) = match s.rules {
+        Some(set) => {
+            let values: Vec<verdicts::SampleValues> = reports
+                .iter()
+                .map(|r| verdicts::sample_values(set, r))
+                .collect();
+            let outcome = verdicts::evaluate_values(set, &values, s.route)?;
+            (
+                verdicts::pass_probabilities(set, &values)?,
+                Some(crate::rules::evaluate::verdicts(&outcome)),
+            )
+        }
+        None => (Vec::new(), None),
     };
+    let sample_reports = reports
+        .iter()
+        .enumerate()
+        .map(|(i, r)| SampleReport {
+            file: sample_file(i),
+            content_digest: r.content_digest.clone().unwrap_or_default(),
+        })
+        .collect();
     let sample_table = reports
         .iter()
         .zip(s.values)
@@ -206,32 +266,66 @@ pub fn summarise(s: StudyInputs, reports: &[Report]) -> crate::Result<Study> {
         bearings,
         sensitivity,
         rules,
+        verdicts,
+        sample_reports,
         sample_table,
         conditions: s.conditions,
         timing: s.timing,
     })
 }
 
-fn rule_probabilities(set: &RuleSet, reports: &[Report]) -> crate::Result<Vec<RuleProbability>> {
-    let mut passes = vec![0usize; set.rules.len()];
-    for r in reports {
-        let outcome = crate::rules::evaluate(set, r)?;
-        for (k, rule) in set.rules.iter().enumerate() {
-            let ok = outcome
-                .checks
-                .iter()
-                .filter(|c| c.rule_id == rule.id)
-                .all(|c| c.verdict == Verdict::Pass);
-            passes[k] += usize::from(ok);
+/// Read uncertainty.json at `path` and every sample's report it lists (relative to its
+/// folder), each verified as `check` verifies a report and matched to the digest the study
+/// recorded.
+pub fn read_study(path: &std::path::Path) -> crate::Result<(Study, Vec<Report>)> {
+    use crate::error::InputError;
+    let text = crate::input::read_text(path, crate::input::MAX_JSON_BYTES)?;
+    let study: Study = serde_json::from_str(&text).map_err(|e| {
+        let msg = crate::config::yaml::clean_message(&e.to_string());
+        let mut err =
+            InputError::new(format!("not a valid uncertainty study: {msg}")).in_file(path);
+        if e.line() > 0 {
+            err = err.at(e.line(), e.column());
         }
+        crate::Error::from(err)
+    })?;
+    if study.schema_version != STUDY_SCHEMA_VERSION {
+        return Err(InputError::new(format!(
+            "schema_version {} not supported by this build (reads {STUDY_SCHEMA_VERSION})",
+            study.schema_version
+        ))
+        .in_file(path)
+        .field("schema_version")
+        .into());
     }
-    Ok(set
-        .rules
+    let dir = path.parent().unwrap_or(std::path::Path::new("."));
+    let reports = study
+        .sample_reports
         .iter()
-        .zip(passes)
-        .map(|(rule, p)| RuleProbability {
-            rule_id: rule.id.clone(),
-            pass_probability: p as f64 / reports.len() as f64,
+        .enumerate()
+        .map(|(i, s)| {
+            let file = dir.join(&s.file);
+            let r = crate::rules::read_report(&file)?;
+            if r.content_digest.as_deref() != Some(s.content_digest.as_str()) {
+                return Err(InputError::new(format!(
+                    "{} is not the report this study recorded (content digest {} here, {} in \
+                     the study): the samples folder was changed; run the study again",
+                    file.display(),
+                    r.content_digest.as_deref().unwrap_or("none"),
+                    s.content_digest
+                ))
+                .in_file(path)
+                .field(format!("sample_reports[{i}].content_digest"))
+                .into());
+            }
+            Ok(r)
         })
-        .collect())
+        .collect::<crate::Result<Vec<_>>>()?;
+    if reports.is_empty() {
+        return Err(InputError::new("the study lists no sample reports")
+            .in_file(path)
+            .field("sample_reports")
+            .into());
+    }
+    Ok((study, reports))
 }

@@ -96,12 +96,43 @@ fn sensitivity_table(s: &Study) -> Table {
     t
 }
 
+/// The rules judged over the samples (one row per check), with each rule's share of samples
+/// in which all its targets pass.
 fn rules_table(s: &Study) -> Table {
-    let mut t = Table::new(&[("rule", Align::Left), ("pass probability", Align::Right)]);
-    for r in &s.rules {
+    let r = Align::Right;
+    let mut t = Table::new(&[
+        ("rule", Align::Left),
+        ("target", Align::Left),
+        ("judged", Align::Left),
+        ("value", r),
+        ("limit", r),
+        ("verdict", Align::Left),
+        ("pass probability", r),
+    ]);
+    let Some(v) = &s.verdicts else {
+        return t;
+    };
+    for c in &v.checks {
+        let share = s
+            .rules
+            .iter()
+            .find(|p| p.rule_id == c.rule_id)
+            .map_or_else(String::new, |p| {
+                format!("{:.1} %", 100.0 * p.pass_probability)
+            });
+        let symbol = if c.comparator == "min" { "≥" } else { "≤" };
         t.row(vec![
-            cell(r.rule_id.as_str()),
-            cell(format!("{:.1} %", 100.0 * r.pass_probability)),
+            cell(c.rule_id.as_str()),
+            cell(c.target.as_str()),
+            cell(c.metric.as_str()),
+            cell(
+                format!("{} {}", num(c.value), c.unit)
+                    .trim_end()
+                    .to_string(),
+            ),
+            cell(format!("{symbol} {}", num(c.limit))),
+            cell(c.verdict.as_str()),
+            cell(share),
         ]);
     }
     t
@@ -122,8 +153,14 @@ pub fn markdown(s: &Study, design_km: f64) -> String {
         "\n## Sensitivity (Spearman rank correlation, worst bearing)\n"
     );
     m.push_str(&sensitivity_table(s).markdown());
-    if !s.rules.is_empty() {
-        let _ = writeln!(m, "\n## Rules\n");
+    if let Some(v) = &s.verdicts {
+        let _ = writeln!(
+            m,
+            "\n## Rules over the samples\n\n{} checks: {} passed, {} failed, {} warnings. A \
+             plain rule is judged at its worst sample, a `quantile` rule at that percentile, a \
+             `min_pass_probability` rule by the share of samples that pass.\n",
+            v.summary.checks, v.summary.passed, v.summary.failed, v.summary.warnings
+        );
         m.push_str(&rules_table(s).markdown());
     }
     let _ = writeln!(
@@ -234,8 +271,12 @@ pub fn html(s: &Study, design_km: f64) -> String {
         tornado_plot(s),
         sensitivity_table(s).html()
     );
-    if !s.rules.is_empty() {
-        let _ = write!(b, "<h2>Rules</h2>{}", rules_table(s).html());
+    if s.verdicts.is_some() {
+        let _ = write!(
+            b,
+            "<h2>Rules over the samples</h2>{}",
+            rules_table(s).html()
+        );
     }
     let _ = write!(b, "<h2>Convergence</h2>{}", convergence_plot(s));
     format!(
@@ -247,16 +288,29 @@ pub fn html(s: &Study, design_km: f64) -> String {
     )
 }
 
-/// Write uncertainty.json, uncertainty.md and uncertainty.html into `dir` as a unit
-/// ([`crate::report_io::write_folder`]).
-pub fn write_all(s: &Study, design_km: f64, dir: &Path) -> crate::Result<()> {
+/// Pretty JSON with a final newline, as every report file.
+fn pretty_json<T: serde::Serialize>(v: &T) -> crate::Result<String> {
+    serde_json::to_string_pretty(v)
+        .map(|j| format!("{j}\n"))
+        .map_err(|e| crate::Error::Other(e.to_string()))
+}
+
+/// Write uncertainty.json, .md and .html and every sample's report (`samples/NNNN.json`) into
+/// `dir` as a unit ([`crate::report_io::write_folder`]).
+pub fn write_all(
+    s: &Study,
+    reports: &[crate::report::Report],
+    design_km: f64,
+    dir: &Path,
+) -> crate::Result<()> {
     use crate::report_io::write_atomic;
-    let json = serde_json::to_string_pretty(s).map_err(|e| crate::Error::Other(e.to_string()))?;
+    let json = pretty_json(s)?;
     crate::report_io::write_folder(dir, |dir| {
-        write_atomic(
-            &dir.join("uncertainty.json"),
-            format!("{json}\n").as_bytes(),
-        )?;
+        std::fs::create_dir_all(dir.join("samples")).map_err(|e| crate::Error::io(dir, e))?;
+        for (r, f) in reports.iter().zip(&s.sample_reports) {
+            write_atomic(&dir.join(&f.file), pretty_json(r)?.as_bytes())?;
+        }
+        write_atomic(&dir.join("uncertainty.json"), json.as_bytes())?;
         write_atomic(
             &dir.join("uncertainty.md"),
             markdown(s, design_km).as_bytes(),
