@@ -26,14 +26,15 @@ fn study(dir: &std::path::Path, out: &str, extra: &[&str]) -> Value {
     let mut args = vec![
         "uncertainty",
         "route.yaml",
-        "--samples",
-        "6",
         "--out",
         out,
         "--cache-dir",
         "cache",
         "--quiet",
     ];
+    if !extra.contains(&"--samples") {
+        args.extend(["--samples", "6"]);
+    }
     args.extend_from_slice(extra);
     let r = axlelife_in(dir, &args);
     assert_eq!(r.code, 0, "{}\n{}", r.stdout, r.stderr);
@@ -165,7 +166,44 @@ fn bad_studies_are_refused_before_any_simulation() {
     run(&[]).bad_input(&["uncertainty.inputs[0].high", "must be ≥ low"]);
     write_file(dir, "route.yaml", &route(INPUTS));
     run(&["--samples", "0"]).bad_input(&["--samples", "1–1024"]);
-    run(&["--method", "sobol"]).bad_input(&["--method", "not implemented"]);
+    run(&["--method", "halton"]).bad_input(&["--method", "allowed: lhs, sobol"]);
+    // Sobol: N(d + 2) runs, at most 1024: N = 205 with 3 inputs is 1025.
+    run(&["--method", "sobol", "--samples", "205"]).bad_input(&["--samples", "1–204", "1025"]);
     assert!(!dir.join("cache").exists());
     assert!(!dir.join("o").exists());
+}
+
+#[test]
+fn a_sobol_design_splits_an_additive_life_between_its_inputs() {
+    // Two life-only inputs: the reliability (a1) and κ (a_ISO at the route's P_eq). L_nm =
+    // a1(R) · a_ISO(κ) · L10, so ln L_nm is a sum of one function of each: each input's
+    // first-order and total indices agree, and the first-order indices add up to 1, up to the
+    // estimators' error with 128 base points (measured: |S − S_T| ≤ 0.008, ΣS = 1.033;
+    // tolerances about twice that). The raceway L10, which neither input moves, has none.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let inputs = "    - {path: reliability_pct, distribution: uniform, low: 90, high: 99}\n    \
+                  - {path: lubrication.kappa, distribution: uniform, low: 0.5, high: 4}\n";
+    let text = route(inputs).replace(
+        "uncertainty:\n",
+        "lubrication: {kappa: 2.0, ec: 0.5}\nuncertainty:\n",
+    );
+    write_file(dir, "route.yaml", &text);
+    let s = study(dir, "s", &["--method", "sobol", "--samples", "128"]);
+    assert_eq!(s["method"], "sobol");
+    assert_eq!(s["base_samples"], 128);
+    assert_eq!(s["samples"], 128 * 4);
+    assert_eq!(s["conditions"], 2);
+    let mut sum = 0.0;
+    for x in s["sensitivity"].as_array().unwrap() {
+        let i = &x["sobol"];
+        assert!(i.get("l10").is_none(), "{x}");
+        let (first, total) = (
+            i["lnm"]["first_order"].as_f64().unwrap(),
+            i["lnm"]["total"].as_f64().unwrap(),
+        );
+        assert!((first - total).abs() < 0.02, "{x}");
+        sum += first;
+    }
+    assert!((sum - 1.0).abs() < 0.07, "S1 + S2 = {sum}");
 }

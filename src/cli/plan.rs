@@ -106,7 +106,12 @@ fn plan_study(
     })?;
     route::uncertain::check(inputs)?;
     let seed = a.seed.unwrap_or(inputs.route.value.seed);
-    let values = crate::uncertainty::design(&spec.inputs, a.samples, seed);
+    let values = crate::uncertainty::design(
+        crate::uncertainty::Method::Lhs,
+        &spec.inputs,
+        a.samples,
+        seed,
+    );
     let sweeps = route::uncertain::samples(inputs, &spec.inputs, &values)?
         .into_iter()
         .map(|s| sweep::expand_sweep(&s, intervals).map(|sw| (s, sw)))

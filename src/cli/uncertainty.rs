@@ -1,6 +1,6 @@
-//! `axlelife uncertainty ROUTE [--samples N] [--method lhs] [--seed S] [--rules R] [--out DIR]`:
-//! the route assessed at every sample of a seeded Latin hypercube over its `uncertainty:`
-//! inputs. Checks everything first (exit 2 before any simulation), simulates the distinct
+//! `axlelife uncertainty ROUTE [--samples N] [--method lhs|sobol] [--seed S] [--rules R] [--out
+//! DIR]`: the route assessed at every sample of a seeded Latin hypercube or Saltelli design over
+//! its `uncertainty:` inputs. Checks everything first (exit 2 before any simulation), simulates the distinct
 //! conditions of all samples once (through the cache: inputs that change only the life
 //! calculation simulate nothing new), aggregates each sample's report as `run` does, and writes
 //! uncertainty.json, uncertainty.md, uncertainty.html and every sample's report
@@ -20,10 +20,12 @@ use std::time::Instant;
 pub struct UncertaintyArgs {
     /// Route profile with an `uncertainty:` block (built-in name or path).
     pub route: String,
-    /// Number of samples (1–1024).
+    /// Points of the design: the samples of `lhs`; the base points N of `sobol`, which runs
+    /// N(d + 2) route assessments for d inputs. At most 1024 runs.
     #[arg(long, default_value_t = 32)]
     pub samples: usize,
-    /// Design: `lhs` (Latin hypercube). `sobol` is not implemented yet and is refused.
+    /// Design: `lhs` (Latin hypercube), or `sobol` (Saltelli's scheme on a scrambled Sobol'
+    /// sequence, which adds first- and total-order Sobol' indices to the sensitivity).
     #[arg(long, default_value = "lhs")]
     pub method: String,
     /// Seed of the design (default: the route's seed).
@@ -44,31 +46,33 @@ pub struct UncertaintyArgs {
     pub output: super::output_format::FormatArgs,
 }
 
-fn check_args(a: &UncertaintyArgs) -> crate::Result<()> {
-    let mut errors = Vec::new();
-    if a.samples == 0 || a.samples > uncertainty::MAX_SAMPLES {
-        errors.push(
-            InputError::new(format!("must be 1–{}", uncertainty::MAX_SAMPLES))
-                .field("--samples")
-                .value(a.samples),
-        );
-    }
-    if a.method != "lhs" {
-        errors.push(
-            InputError::new(if a.method == "sobol" {
-                "the Sobol design is not implemented yet; use lhs (the Latin hypercube)"
-            } else {
-                "allowed: lhs"
-            })
+/// The design's method, with `--samples` checked against the runs it makes for `inputs`
+/// inputs.
+fn check_args(a: &UncertaintyArgs, inputs: usize) -> crate::Result<uncertainty::Method> {
+    let Some(method) = uncertainty::Method::parse(&a.method) else {
+        return Err(InputError::new("allowed: lhs, sobol")
             .field("--method")
-            .value(&a.method),
-        );
+            .value(&a.method)
+            .into());
+    };
+    let runs = method.runs(a.samples, inputs);
+    if a.samples == 0 || runs > uncertainty::MAX_SAMPLES {
+        let msg = match method {
+            uncertainty::Method::Lhs => format!("must be 1–{}", uncertainty::MAX_SAMPLES),
+            uncertainty::Method::Sobol => format!(
+                "must be 1–{}: `sobol` runs N(d + 2) = {runs} route assessments for N = {} and \
+                 d = {inputs} inputs, at most {}",
+                uncertainty::MAX_SAMPLES / (inputs + 2),
+                a.samples,
+                uncertainty::MAX_SAMPLES
+            ),
+        };
+        return Err(InputError::new(msg)
+            .field("--samples")
+            .value(a.samples)
+            .into());
     }
-    if errors.is_empty() {
-        Ok(())
-    } else {
-        Err(crate::Error::Input(errors))
-    }
+    Ok(method)
 }
 
 type Samples = Vec<(route::RouteInputs, route::expand::Expansion)>;
@@ -93,7 +97,6 @@ fn build_samples(
 
 pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
     let start = Instant::now();
-    check_args(&a)?;
     let threads = threads_or_cores(a.exec.threads)?;
     let rules = a.rules.as_deref().map(crate::rules::load).transpose()?;
     let base = route::load(&a.route)?;
@@ -105,9 +108,10 @@ pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
             "the route has no uncertainty: block (inputs with their distributions)",
         )
     })?;
+    let method = check_args(&a, spec.inputs.len())?;
     uncertain::check(&base)?;
     let seed = a.seed.unwrap_or(base.route.value.seed);
-    let values = uncertainty::design(&spec.inputs, a.samples, seed);
+    let values = uncertainty::design(method, &spec.inputs, a.samples, seed);
     let (samples, all) = build_samples(&base, &spec.inputs, &values)?;
     let name = base.route.value.name.clone();
     let out = a
@@ -142,6 +146,8 @@ pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
         StudyInputs {
             route: &name,
             input_digest: &base.input_digest,
+            method,
+            points: a.samples,
             seed,
             inputs: &spec.inputs,
             values: &values,

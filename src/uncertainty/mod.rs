@@ -8,6 +8,7 @@
 //! renamed. Run-dependent fields live under `timing`.
 
 pub mod render;
+pub mod sobol;
 pub mod stats;
 pub mod verdicts;
 
@@ -30,9 +31,15 @@ pub struct Study {
     pub tool: crate::report::ToolInfo,
     pub route: String,
     pub input_digest: String,
-    /// `lhs`: a Latin hypercube.
+    /// `lhs`: a Latin hypercube; `sobol`: Saltelli's scheme on a scrambled Sobol' sequence
+    /// ([`sobol`]).
     pub method: String,
+    /// Runs of the design (every one a full route assessment): N for `lhs`, N(d + 2) for
+    /// `sobol`.
     pub samples: usize,
+    /// `sobol`: the N base points of each of the design's two sets (`--samples`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_samples: Option<usize>,
     /// Seed of the design (the conditions keep their own irregularity seeds).
     pub seed: u64,
     pub inputs: Vec<crate::config::uncertainty::UncertainInput>,
@@ -90,6 +97,68 @@ pub struct Sensitivity {
     /// The same with the worst bearing's modified life L_nm (what life-only inputs such as
     /// the reliability or the lubrication move).
     pub rank_correlation_lnm: f64,
+    /// `sobol` design: first-order and total-effect Sobol' indices of the logarithm of the
+    /// worst bearing's raceway L10, ISO 281 L10, rainflow L10 and L_nm ([`sobol::indices`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sobol: Option<SobolIndices>,
+}
+
+/// Variance-based indices of one input for each of the worst bearing's lives; a life that does
+/// not vary over the design has none.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SobolIndices {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l10: Option<IndexPair>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l10_iso281: Option<IndexPair>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l10_rainflow: Option<IndexPair>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lnm: Option<IndexPair>,
+}
+
+/// The share of the variance of ln(life) that an input explains alone (`first_order`) and
+/// with all its interactions (`total`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct IndexPair {
+    pub first_order: f64,
+    pub total: f64,
+}
+
+/// How the study's points were made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// A Latin hypercube of N points.
+    Lhs,
+    /// Saltelli's scheme with N base points: N(d + 2) runs.
+    Sobol,
+}
+
+impl Method {
+    pub fn parse(s: &str) -> Option<Method> {
+        match s {
+            "lhs" => Some(Method::Lhs),
+            "sobol" => Some(Method::Sobol),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Lhs => "lhs",
+            Method::Sobol => "sobol",
+        }
+    }
+
+    /// Runs of a design with `n` points (LHS) or base points (Sobol) over `d` inputs.
+    pub fn runs(self, n: usize, d: usize) -> usize {
+        match self {
+            Method::Lhs => n,
+            Method::Sobol => sobol::runs(n, d),
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -127,13 +196,19 @@ pub struct Sample {
     pub bearing_l10_km: Vec<f64>,
 }
 
-/// The inputs' values at every point of a seeded Latin hypercube, `values[sample][input]`.
+/// The inputs' values at every run of a seeded design with `n` points (LHS) or base points
+/// (Sobol), `values[run][input]`.
 pub fn design(
+    method: Method,
     inputs: &[crate::config::uncertainty::UncertainInput],
     n: usize,
     seed: u64,
 ) -> Vec<Vec<f64>> {
-    stats::latin_hypercube(n, inputs.len(), seed)
+    let points = match method {
+        Method::Lhs => stats::latin_hypercube(n, inputs.len(), seed),
+        Method::Sobol => sobol::saltelli(n, inputs.len(), seed),
+    };
+    points
         .iter()
         .map(|u| {
             inputs
@@ -141,6 +216,32 @@ pub fn design(
                 .zip(u)
                 .map(|(x, &p)| stats::value_at(x, p))
                 .collect()
+        })
+        .collect()
+}
+
+/// Every input's [`SobolIndices`] from the worst bearing's four lives per run (raceway, ISO
+/// 281, rainflow, L_nm), on their logarithms.
+fn sobol_of(lives: &[&Vec<f64>; 4], n: usize, d: usize) -> Vec<Option<SobolIndices>> {
+    let per_life: Vec<Vec<(f64, f64)>> = lives
+        .iter()
+        .map(|v| {
+            let ln: Vec<f64> = v.iter().map(|x| x.ln()).collect();
+            sobol::indices(&ln, n, d)
+        })
+        .collect();
+    let pair = |k: usize, i: usize| {
+        let (first_order, total) = per_life[k][i];
+        (first_order.is_finite() && total.is_finite()).then_some(IndexPair { first_order, total })
+    };
+    (0..d)
+        .map(|i| {
+            Some(SobolIndices {
+                l10: pair(0, i),
+                l10_iso281: pair(1, i),
+                l10_rainflow: pair(2, i),
+                lnm: pair(3, i),
+            })
         })
         .collect()
 }
@@ -159,6 +260,9 @@ fn spread(v: &[f64]) -> Spread {
 pub struct StudyInputs<'a> {
     pub route: &'a str,
     pub input_digest: &'a str,
+    pub method: Method,
+    /// `--samples`: the points (LHS) or base points (Sobol) of the design.
+    pub points: usize,
     pub seed: u64,
     pub inputs: &'a [crate::config::uncertainty::UncertainInput],
     pub values: &'a [Vec<f64>],
@@ -199,6 +303,10 @@ pub fn summarise(s: StudyInputs, reports: &[Report]) -> crate::Result<Study> {
         worst(&|x| x.l10_rainflow_km),
         worst(&|x| x.lnm_km),
     );
+    let sobol_indices = match s.method {
+        Method::Sobol => sobol_of(&[&w10, &wiso, &wrf, &wnm], s.points, s.inputs.len()),
+        Method::Lhs => vec![None; s.inputs.len()],
+    };
     let sensitivity = s
         .inputs
         .iter()
@@ -211,6 +319,7 @@ pub fn summarise(s: StudyInputs, reports: &[Report]) -> crate::Result<Study> {
                 rank_correlation_l10_iso281: stats::spearman(&x, &wiso),
                 rank_correlation_l10_rainflow: stats::spearman(&x, &wrf),
                 rank_correlation_lnm: stats::spearman(&x, &wnm),
+                sobol: sobol_indices[k],
             }
         })
         .collect();
@@ -259,8 +368,9 @@ pub fn summarise(s: StudyInputs, reports: &[Report]) -> crate::Result<Study> {
         },
         route: s.route.into(),
         input_digest: s.input_digest.into(),
-        method: "lhs".into(),
+        method: s.method.name().into(),
         samples: reports.len(),
+        base_samples: (s.method == Method::Sobol).then_some(s.points),
         seed: s.seed,
         inputs: s.inputs.to_vec(),
         bearings,

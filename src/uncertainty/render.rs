@@ -75,23 +75,43 @@ fn bearing_table(s: &Study) -> Table {
 
 fn sensitivity_table(s: &Study) -> Table {
     let r = Align::Right;
-    let mut t = Table::new(&[
+    let sobol = s.sensitivity.iter().any(|x| x.sobol.is_some());
+    let mut columns = vec![
         ("input", Align::Left),
         ("distribution", Align::Left),
         ("ρ with worst L10", r),
         ("ρ with worst ISO 281", r),
         ("ρ with worst rainflow", r),
         ("ρ with worst L_nm", r),
-    ]);
+    ];
+    if sobol {
+        columns.extend([
+            ("S / S_T of ln L10", r),
+            ("S / S_T of ln ISO 281", r),
+            ("S / S_T of ln rainflow", r),
+            ("S / S_T of ln L_nm", r),
+        ]);
+    }
+    let mut t = Table::new(&columns);
+    let pair = |p: Option<super::IndexPair>| {
+        p.map_or_else(
+            || "–".to_string(),
+            |p| format!("{:.2} / {:.2}", p.first_order, p.total),
+        )
+    };
     for (x, u) in s.sensitivity.iter().zip(&s.inputs) {
-        t.row(vec![
+        let mut row = vec![
             cell(x.input.as_str()),
             cell(u.distribution.name()),
             cell(format!("{:+.2}", x.rank_correlation_l10)),
             cell(format!("{:+.2}", x.rank_correlation_l10_iso281)),
             cell(format!("{:+.2}", x.rank_correlation_l10_rainflow)),
             cell(format!("{:+.2}", x.rank_correlation_lnm)),
-        ]);
+        ];
+        if let Some(i) = x.sobol {
+            row.extend([i.l10, i.l10_iso281, i.l10_rainflow, i.lnm].map(|p| cell(pair(p))));
+        }
+        t.row(row);
     }
     t
 }
@@ -150,7 +170,15 @@ pub fn markdown(s: &Study, design_km: f64) -> String {
     m.push_str(&bearing_table(s).markdown());
     let _ = writeln!(
         m,
-        "\n## Sensitivity (Spearman rank correlation, worst bearing)\n"
+        "\n## Sensitivity (worst bearing)\n\nρ: Spearman's rank correlation of the input with the \
+         life over the samples.{}\n",
+        if s.method == "sobol" {
+            " S / S_T: the first-order and total-effect Sobol' indices, the share of the \
+             variance of ln(life) the input explains alone and with its interactions (Saltelli \
+             2010 and Jansen estimators; docs/references.md §30)."
+        } else {
+            ""
+        }
     );
     m.push_str(&sensitivity_table(s).markdown());
     if let Some(v) = &s.verdicts {
