@@ -144,6 +144,12 @@ pub enum Error {
     /// Anything else that is not the user's input (e.g. a table writer failed).
     #[error("{0}")]
     Other(String),
+    /// The caller's progress sink asked to stop ([`crate::route::execute::Progress::stop_requested`],
+    /// Ctrl-C in the Python package); the conditions finished by then are in the cache.
+    #[error(
+        "interrupted: stopped before every condition was simulated (the finished ones are cached)"
+    )]
+    Interrupted,
 }
 
 fn join_lines(errors: &[InputError]) -> String {

@@ -149,6 +149,11 @@ impl ExecutionStats {
 /// Progress of a batch: conditions done and the fraction of simulated time done.
 pub trait Progress: Sync {
     fn update(&self, done: usize, total: usize, fraction: f64);
+    /// Whether to stop: checked before each condition is simulated, so that a stop leaves
+    /// only whole conditions in the cache ([`execute`] then returns [`Error::Interrupted`]).
+    fn stop_requested(&self) -> bool {
+        false
+    }
 }
 
 /// No progress output.
@@ -210,6 +215,9 @@ pub fn execute(
         todo.par_iter()
             .enumerate()
             .map(|(slot, &i)| {
+                if progress.stop_requested() {
+                    return Err(Error::Interrupted);
+                }
                 let c = &conditions[i];
                 let report = |f: f64| {
                     let frac = {
