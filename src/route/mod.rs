@@ -286,7 +286,12 @@ fn looks_like_path(s: &str) -> bool {
 /// Load a route by built-in name or path, its components, and check every referenced file.
 /// All problems that can be found without simulating are reported here (exit code 2).
 pub fn load(name_or_path: &str) -> Result<RouteInputs, Error> {
-    let route = config::load::<RouteSpec>("route", name_or_path)?;
+    load_loaded(config::load::<RouteSpec>("route", name_or_path)?)
+}
+
+/// [`load`] for a route file already read and validated (e.g. a YAML text given to the Python
+/// package): its components and referenced files, checked as [`load`] does.
+pub fn load_loaded(route: config::Loaded<RouteSpec>) -> Result<RouteInputs, Error> {
     let r = &route.value;
     let mut errors: Vec<InputError> = Vec::new();
     let comp = |name: &str| config::resolve_relative(name, &route.source);
