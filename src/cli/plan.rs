@@ -83,7 +83,7 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         inputs = route::with_measured_wheels(&inputs, p)?;
     }
     route::print_warnings(&inputs);
-    let costs = cost_source(&a, &inputs)?;
+    let costs = cost_source(a.costs.as_deref(), &inputs)?;
     let sw = sweep::expand_sweep(&inputs, &intervals)?;
     let name = inputs.route.value.name.clone();
     if a.dry_run {
@@ -132,40 +132,77 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
     let cache = a.exec.cache()?;
     let bar =
         super::progress::Reporter::new(super::progress::Mode::detect(a.exec.quiet), "condition");
-    // The longest interval uses every polygon state of the sweep: it names a failing condition.
-    let last = sw.points.last().expect("at least one interval");
-    let (results, stats) = execute(&sw.conditions, &sw.ids, cache.as_ref(), threads, &bar)
-        .map_err(|e| super::run::with_segments(e, &last.inputs, &last.expansion))?;
-    bar.finish();
-    let by_id: HashMap<&str, &ConditionResult> = sw
-        .ids
-        .iter()
-        .map(|s| s.as_str())
-        .zip(results.iter())
-        .collect();
-    let plan = plan::build::build_plan(
-        &inputs,
-        &sw,
-        &intervals,
-        &rules,
-        &by_id,
-        &stats,
+    let sweep = SweepPlan {
+        inputs: &inputs,
+        sweep: &sw,
+        intervals: &intervals,
+        rules: &rules,
+        costs: costs.as_ref(),
         threads,
-        start,
-        a.interval_reports.then_some(out.as_path()),
-        costs.as_ref(),
-    )?;
+    };
+    let interval_reports = a.interval_reports.then_some(out.as_path());
+    let (plan, stats) = sweep.simulate(cache.as_ref(), &bar, start, interval_reports)?;
+    bar.finish();
     write_and_print(&plan, &stats, &out, start, a.output.get())?;
     Ok(exit_code(&plan))
 }
 
-/// The plan's costs: `--costs` (which replaces the route's `maintenance:` block, said on
-/// stderr), else the route's block, else none.
-fn cost_source(
-    a: &PlanArgs,
+/// A plan's inputs, loaded and checked: the sweep of the route over the intervals.
+pub struct SweepPlan<'a> {
+    pub inputs: &'a route::RouteInputs,
+    pub sweep: &'a sweep::Sweep,
+    pub intervals: &'a [f64],
+    pub rules: &'a crate::rules::RuleSet,
+    pub costs: Option<&'a plan::build::CostSource>,
+    pub threads: usize,
+}
+
+impl SweepPlan<'_> {
+    /// `plan`'s computation without its output (the Python package calls it too): the distinct
+    /// conditions of the sweep simulated once (through `cache`), the plan built from them (wall
+    /// time from `start`; each interval's report into `interval_reports/intervals/<km>/`).
+    pub fn simulate(
+        &self,
+        cache: Option<&route::cache::Cache>,
+        progress: &dyn route::execute::Progress,
+        start: Instant,
+        interval_reports: Option<&Path>,
+    ) -> crate::Result<(Plan, ExecutionStats)> {
+        let sw = self.sweep;
+        // The longest interval uses every polygon state of the sweep: it names a failing condition.
+        let last = sw.points.last().expect("at least one interval");
+        let (results, stats) = execute(&sw.conditions, &sw.ids, cache, self.threads, progress)
+            .map_err(|e| super::run::with_segments(e, &last.inputs, &last.expansion))?;
+        let by_id: HashMap<&str, &ConditionResult> = sw
+            .ids
+            .iter()
+            .map(|s| s.as_str())
+            .zip(results.iter())
+            .collect();
+        let plan = plan::build::build_plan(
+            self.inputs,
+            sw,
+            self.intervals,
+            self.rules,
+            &by_id,
+            &stats,
+            self.threads,
+            start,
+            interval_reports,
+            self.costs,
+        )?;
+        Ok((plan, stats))
+    }
+}
+
+/// The plan's costs: `costs` (the `--costs` file, path or built-in name, which replaces the
+/// route's `maintenance:` block, said on stderr), else the route's block, else none.
+pub fn cost_source(
+    costs: Option<&str>,
     inputs: &route::RouteInputs,
 ) -> crate::Result<Option<plan::build::CostSource>> {
-    let costs = match &a.costs {
+    let given = costs.is_some();
+    let costs = match costs {
         Some(name) => Some(costs_file(name, inputs)?),
         None => plan::build::CostSource::of_route(inputs),
     };
@@ -178,11 +215,7 @@ fn cost_source(
             c.source,
             m.path.display()
         ))
-        .field(if a.costs.is_some() {
-            "--costs"
-        } else {
-            "maintenance"
-        })
+        .field(if given { "--costs" } else { "maintenance" })
         .into());
     }
     Ok(costs)

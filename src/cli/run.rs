@@ -118,7 +118,7 @@ impl ExecArgs {
 /// `--threads` or the available cores.
 /// `--threads` checked (at least 1; exit 2 otherwise), or the available cores when absent.
 /// Shared by every command that simulates or aggregates.
-pub(crate) fn threads_or_cores(threads: Option<usize>) -> crate::Result<usize> {
+pub fn threads_or_cores(threads: Option<usize>) -> crate::Result<usize> {
     if let Some(t) = threads {
         crate::input::check_threads(t)?;
     }
@@ -129,20 +129,91 @@ pub(crate) fn threads_or_cores(threads: Option<usize>) -> crate::Result<usize> {
     }))
 }
 
+/// A route assessment loaded and checked, before anything is simulated.
+pub struct Prepared {
+    pub threads: usize,
+    pub rules: Option<crate::rules::RuleSet>,
+    pub inputs: route::RouteInputs,
+    pub exp: route::expand::Expansion,
+}
+
+/// Threads checked, rules loaded (first: a bad rule file stops before the route is read), the
+/// route loaded by `load_route` and expanded into its conditions: every error that can be found
+/// without simulating.
+pub fn prepare(
+    threads: Option<usize>,
+    rules: Option<&str>,
+    load_route: impl FnOnce() -> crate::Result<route::RouteInputs>,
+) -> crate::Result<Prepared> {
+    let threads = threads_or_cores(threads)?;
+    let rules = rules.map(crate::rules::load).transpose()?;
+    let inputs = load_route()?;
+    let exp = route::expand::expand(&inputs)?;
+    Ok(Prepared {
+        threads,
+        rules,
+        inputs,
+        exp,
+    })
+}
+
+/// What a route assessment gives: the report (with the rules' verdicts when there are rules),
+/// the rules' outcome and how the conditions' results were obtained.
+pub struct Assessment {
+    pub report: crate::report::Report,
+    pub outcome: Option<crate::rules::Outcome>,
+    pub stats: crate::route::execute::ExecutionStats,
+}
+
+/// `run`'s computation without its output: the conditions simulated (those not in `cache`),
+/// the report aggregated (wall time from `start`) and checked against the rules. The CLI and
+/// the Python package both call it, so both write the same report.
+pub fn assess(
+    p: &Prepared,
+    cache: Option<&Cache>,
+    progress: &dyn crate::route::execute::Progress,
+    start: Instant,
+    command_line: Vec<String>,
+) -> crate::Result<Assessment> {
+    let (inputs, exp) = (&p.inputs, &p.exp);
+    let (results, stats) = execute(&exp.conditions, &exp.ids, cache, p.threads, progress)
+        .map_err(|e| with_segments(e, inputs, exp))?;
+    let mut report = route::aggregate::aggregate(
+        inputs,
+        exp,
+        &results,
+        &stats,
+        p.threads,
+        start.elapsed().as_secs_f64(),
+    )?;
+    report.timing.command_line = command_line;
+    // The verdicts go into the report (evaluated on it before they are added: no rule reads them).
+    let outcome = match &p.rules {
+        Some(set) => {
+            let o = crate::rules::evaluate(set, &report)?;
+            report.verdicts = Some(crate::rules::evaluate::verdicts(&o));
+            if let Some(p) = &mut report.provenance {
+                p.command = format!("{} --rules {}", p.command, o.rules_name);
+            }
+            Some(o)
+        }
+        None => None,
+    };
+    Ok(Assessment {
+        report,
+        outcome,
+        stats,
+    })
+}
+
 pub fn run(a: RunArgs) -> crate::Result<u8> {
     if let Some(p) = &a.junit {
         crate::report_io::check_output_file(p, "--junit")?;
     }
     let start = Instant::now();
-    let threads = threads_or_cores(a.exec.threads)?;
-    // Rules first: a bad rule file stops before anything is simulated.
-    let rules = match &a.rules {
-        Some(r) => Some(crate::rules::load(r)?),
-        None => None,
-    };
-    let inputs = route::load(&a.route)?;
-    let exp = route::expand::expand(&inputs)?;
-    route::print_warnings(&inputs);
+    let prepared = prepare(a.exec.threads, a.rules.as_deref(), || route::load(&a.route))?;
+    let (inputs, exp) = (&prepared.inputs, &prepared.exp);
+    route::print_warnings(inputs);
     let name = inputs.route.value.name.clone();
     let out = a
         .out
@@ -166,36 +237,24 @@ pub fn run(a: RunArgs) -> crate::Result<u8> {
         }
     }
     if a.dry_run {
-        return print_dry_run(&a, &name, &exp);
+        return print_dry_run(&a, &name, exp);
     }
     // The output folder must be usable before hours of simulation.
     crate::report_io::check_output_dir(&out, "--out")?;
     let cache = a.exec.cache()?;
     let bar = Reporter::new(Mode::detect(a.exec.quiet), "condition");
-    let (results, stats) = execute(&exp.conditions, &exp.ids, cache.as_ref(), threads, &bar)
-        .map_err(|e| with_segments(e, &inputs, &exp))?;
-    bar.finish();
-    let mut report = route::aggregate::aggregate(
-        &inputs,
-        &exp,
-        &results,
-        &stats,
-        threads,
-        start.elapsed().as_secs_f64(),
+    let Assessment {
+        report,
+        outcome,
+        stats,
+    } = assess(
+        &prepared,
+        cache.as_ref(),
+        &bar,
+        start,
+        std::env::args().collect(),
     )?;
-    report.timing.command_line = std::env::args().collect();
-    // The verdicts go into the report (evaluated on it before they are added: no rule reads them).
-    let outcome = match &rules {
-        Some(set) => {
-            let o = crate::rules::evaluate(set, &report)?;
-            report.verdicts = Some(crate::rules::evaluate::verdicts(&o));
-            if let Some(p) = &mut report.provenance {
-                p.command = format!("{} --rules {}", p.command, o.rules_name);
-            }
-            Some(o)
-        }
-        None => None,
-    };
+    bar.finish();
     crate::report::write_all(&report, &out)?;
     let worst = report.worst()?;
     let wall = start.elapsed().as_secs_f64();

@@ -40,24 +40,24 @@ pub struct UncertaintyArgs {
     pub output: super::output_format::FormatArgs,
 }
 
-fn check_args(a: &UncertaintyArgs) -> crate::Result<()> {
+fn check_args(samples: usize, method: &str) -> crate::Result<()> {
     let mut errors = Vec::new();
-    if a.samples == 0 || a.samples > uncertainty::MAX_SAMPLES {
+    if samples == 0 || samples > uncertainty::MAX_SAMPLES {
         errors.push(
             InputError::new(format!("must be 1–{}", uncertainty::MAX_SAMPLES))
                 .field("--samples")
-                .value(a.samples),
+                .value(samples),
         );
     }
-    if a.method != "lhs" {
+    if method != "lhs" {
         errors.push(
-            InputError::new(if a.method == "sobol" {
+            InputError::new(if method == "sobol" {
                 "the Sobol design is not implemented yet; use lhs (the Latin hypercube)"
             } else {
                 "allowed: lhs"
             })
             .field("--method")
-            .value(&a.method),
+            .value(method),
         );
     }
     if errors.is_empty() {
@@ -115,12 +115,35 @@ fn build_samples(
     Ok((samples, all))
 }
 
-pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
-    let start = Instant::now();
-    check_args(&a)?;
-    let threads = threads_or_cores(a.exec.threads)?;
-    let rules = a.rules.as_deref().map(crate::rules::load).transpose()?;
-    let base = route::load(&a.route)?;
+/// A study loaded and checked, before anything is simulated: the design's values and every
+/// sample's route.
+pub struct Design {
+    pub threads: usize,
+    pub rules: Option<crate::rules::RuleSet>,
+    pub base: route::RouteInputs,
+    pub inputs: Vec<crate::config::uncertainty::UncertainInput>,
+    pub seed: u64,
+    /// `values[sample][input]`.
+    pub values: Vec<Vec<f64>>,
+    samples: Samples,
+    conditions: BTreeMap<String, route::condition::Condition>,
+}
+
+/// Everything `uncertainty` checks before simulating (in this order: the options, threads,
+/// rules, the route from `load_route` and its `uncertainty:` block), and the design built:
+/// `samples` points of a Latin hypercube (`method` `lhs`) seeded by `seed` or the route's seed.
+pub fn design(
+    samples: usize,
+    method: &str,
+    seed: Option<u64>,
+    rules: Option<&str>,
+    threads: Option<usize>,
+    load_route: impl FnOnce() -> crate::Result<route::RouteInputs>,
+) -> crate::Result<Design> {
+    check_args(samples, method)?;
+    let threads = threads_or_cores(threads)?;
+    let rules = rules.map(crate::rules::load).transpose()?;
+    let base = load_route()?;
     let spec = base.route.value.uncertainty.clone().ok_or_else(|| {
         crate::config::field_error(
             &base.route,
@@ -130,53 +153,97 @@ pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
         )
     })?;
     uncertain::check(&base)?;
-    let seed = a.seed.unwrap_or(base.route.value.seed);
-    let values = design_values(&spec.inputs, a.samples, seed);
-    let (samples, all) = build_samples(&base, &spec.inputs, &values)?;
-    let name = base.route.value.name.clone();
+    let seed = seed.unwrap_or(base.route.value.seed);
+    let values = design_values(&spec.inputs, samples, seed);
+    let (samples, conditions) = build_samples(&base, &spec.inputs, &values)?;
+    Ok(Design {
+        threads,
+        rules,
+        base,
+        inputs: spec.inputs,
+        seed,
+        values,
+        samples,
+        conditions,
+    })
+}
+
+impl Design {
+    /// The route's design life, km (the study's tables are read against it).
+    pub fn design_km(&self) -> f64 {
+        self.base.route.value.service.design_km()
+    }
+
+    /// `uncertainty`'s computation without its output (the Python package calls it too): the
+    /// distinct conditions of all samples simulated once (through `cache`), each sample's
+    /// report aggregated as `run` does, and the study summarised (wall time from `start`).
+    pub fn simulate(
+        &self,
+        cache: Option<&route::cache::Cache>,
+        progress: &dyn route::execute::Progress,
+        start: Instant,
+        command_line: Vec<String>,
+    ) -> crate::Result<uncertainty::Study> {
+        let threads = self.threads;
+        let (ids, conditions): (Vec<String>, Vec<_>) = self
+            .conditions
+            .iter()
+            .map(|(id, c)| (id.clone(), c.clone()))
+            .unzip();
+        let (results, stats) =
+            route::execute::execute(&conditions, &ids, cache, threads, progress)?;
+        let by_id: BTreeMap<&str, &route::condition::ConditionResult> =
+            ids.iter().map(String::as_str).zip(results.iter()).collect();
+        let reports = self
+            .samples
+            .iter()
+            .map(|(inputs, exp)| {
+                let res: Vec<_> = exp
+                    .ids
+                    .iter()
+                    .map(|id| by_id[id.as_str()].clone())
+                    .collect();
+                route::aggregate::aggregate(inputs, exp, &res, &stats, threads, 0.0)
+            })
+            .collect::<crate::Result<Vec<_>>>()?;
+        uncertainty::summarise(
+            StudyInputs {
+                route: &self.base.route.value.name,
+                input_digest: &self.base.input_digest,
+                seed: self.seed,
+                inputs: &self.inputs,
+                values: &self.values,
+                rules: self.rules.as_ref(),
+                conditions: ids.len(),
+                timing: stats.timing(start.elapsed().as_secs_f64(), threads, command_line),
+            },
+            &reports,
+        )
+    }
+}
+
+pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
+    let start = Instant::now();
+    let d = design(
+        a.samples,
+        &a.method,
+        a.seed,
+        a.rules.as_deref(),
+        a.exec.threads,
+        || route::load(&a.route),
+    )?;
+    let name = d.base.route.value.name.clone();
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{name}-uncertainty")));
     crate::report_io::check_output_dir(&out, "--out")?;
-    let (ids, conditions): (Vec<String>, Vec<_>) = all.into_iter().unzip();
     let cache = a.exec.cache()?;
     let bar =
         super::progress::Reporter::new(super::progress::Mode::detect(a.exec.quiet), "condition");
-    let (results, stats) =
-        route::execute::execute(&conditions, &ids, cache.as_ref(), threads, &bar)?;
+    let study = d.simulate(cache.as_ref(), &bar, start, std::env::args().collect())?;
     bar.finish();
-    let by_id: BTreeMap<&str, &route::condition::ConditionResult> =
-        ids.iter().map(String::as_str).zip(results.iter()).collect();
-    let reports = samples
-        .iter()
-        .map(|(inputs, exp)| {
-            let res: Vec<_> = exp
-                .ids
-                .iter()
-                .map(|id| by_id[id.as_str()].clone())
-                .collect();
-            route::aggregate::aggregate(inputs, exp, &res, &stats, threads, 0.0)
-        })
-        .collect::<crate::Result<Vec<_>>>()?;
-    let design_km = base.route.value.service.design_km();
-    let study = uncertainty::summarise(
-        StudyInputs {
-            route: &name,
-            input_digest: &base.input_digest,
-            seed,
-            inputs: &spec.inputs,
-            values: &values,
-            rules: rules.as_ref(),
-            conditions: ids.len(),
-            timing: stats.timing(
-                start.elapsed().as_secs_f64(),
-                threads,
-                std::env::args().collect(),
-            ),
-        },
-        &reports,
-    )?;
+    let design_km = d.design_km();
     uncertainty::render::write_all(&study, design_km, &out)?;
     super::output_format::emit(
         a.output.get(),
