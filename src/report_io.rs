@@ -472,18 +472,24 @@ fn host_tag() -> &'static str {
 
 /// Write named f64 columns of equal length as a Parquet file (polars), atomically.
 pub fn write_parquet(path: &Path, columns: &[(&str, &[f64])]) -> crate::Result<()> {
+    let buf =
+        parquet_bytes(columns).map_err(|e| Error::Other(format!("{}: {e}", path.display())))?;
+    write_atomic(path, &buf)
+}
+
+/// The bytes of [`write_parquet`]'s file (for the Python package's DataFrames).
+pub fn parquet_bytes(columns: &[(&str, &[f64])]) -> Result<Vec<u8>, String> {
     use polars::prelude::*;
     let cols: Vec<Column> = columns
         .iter()
         .map(|(name, data)| Column::new((*name).into(), data.to_vec()))
         .collect();
-    let mut df = DataFrame::new_infer_height(cols)
-        .map_err(|e| Error::Other(format!("{}: {e}", path.display())))?;
+    let mut df = DataFrame::new_infer_height(cols).map_err(|e| e.to_string())?;
     let mut buf: Vec<u8> = Vec::new();
     ParquetWriter::new(&mut buf)
         .finish(&mut df)
-        .map_err(|e| Error::Other(format!("{}: {e}", path.display())))?;
-    write_atomic(path, &buf)
+        .map_err(|e| e.to_string())?;
+    Ok(buf)
 }
 
 /// Read the f64 columns of a Parquet file (for tests and for reusing histories).

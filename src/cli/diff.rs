@@ -31,17 +31,7 @@ pub fn run(a: DiffArgs) -> crate::Result<u8> {
         crate::report_io::check_output_file(p, "--junit")?;
         crate::report_io::check_not_an_input(p, "--junit", &[&a.base, &a.new])?;
     }
-    if let Some(p) = a.max_l10_drop_pct {
-        if !(p.is_finite() && (0.0..=100.0).contains(&p)) {
-            return Err(crate::InputError::new(
-                "must be a percentage in [0, 100] (the largest allowed drop of l10_km against the \
-                 baseline)",
-            )
-            .field("--max-l10-drop-pct")
-            .value(p)
-            .into());
-        }
-    }
+    diff::check_max_l10_drop_pct(a.max_l10_drop_pct)?;
     let base = crate::rules::read_report(&a.base)?;
     let new = crate::rules::read_report(&a.new)?;
     for (r, p) in [(&base, &a.base), (&new, &a.new)] {

@@ -85,60 +85,80 @@ struct Summary {
     realtime_factor: f64,
 }
 
-/// The end of every `simulate`: summary.json and histories.parquet written, a warning when
-/// the run is numerically unhealthy, and the result on stdout (`line` in text format).
-pub(crate) fn finish(
-    a: &SimulateArgs,
-    case: &str,
-    summary: &impl Serialize,
-    health: &crate::dynamics::health::NumericalHealth,
-    (histories, recorder): (&[String], &crate::dynamics::observers::Recorder),
-    line: &str,
-) -> crate::Result<()> {
-    write_outputs(&a.out, summary, histories, recorder)?;
-    if let Some(w) = crate::dynamics::simulate::health_warning(health) {
-        eprintln!("{w}");
-    }
-    if let Some(w) = health
-        .step_error
-        .as_ref()
-        .and_then(crate::dynamics::step_error::step_error_warning)
-    {
-        eprintln!("{w}");
-    }
-    super::output_format::emit(
-        a.output.get(),
-        &format!("Simulation: {case}"),
-        summary,
-        || {
-            println!("{line}");
-            println!(
-                "wrote {}/summary.json and histories.parquet",
-                a.out.display()
-            );
-        },
-    )
+/// A finished simulation: its summary (`summary.json`) and recorded histories
+/// (`histories.parquet`).
+pub struct Simulation {
+    /// The case's name.
+    pub case: String,
+    /// `summary.json` without its final newline.
+    pub summary_json: String,
+    /// The summary as a JSON value (for the Markdown form).
+    pub summary: serde_json::Value,
+    pub health: crate::dynamics::health::NumericalHealth,
+    /// Names of the recorded channels (the histories' columns after `time_s`).
+    pub histories: Vec<String>,
+    pub recorder: crate::dynamics::observers::Recorder,
+    /// The one-line result printed by the CLI.
+    pub line: String,
 }
 
-/// `DIR/summary.json` and `DIR/histories.parquet` (time plus the recorded channels), atomically.
-pub(crate) fn write_outputs(
-    out: &std::path::Path,
-    summary: &impl Serialize,
-    names: &[String],
-    recorder: &crate::dynamics::observers::Recorder,
-) -> crate::Result<()> {
-    let json = serde_json::to_string_pretty(summary).map_err(|e| Error::Other(e.to_string()))?;
-    write_atomic(&out.join("summary.json"), format!("{json}\n").as_bytes())?;
-    let mut cols: Vec<(&str, &[f64])> = vec![("time_s", &recorder.time)];
-    for (n, d) in names.iter().zip(&recorder.data) {
-        cols.push((n.as_str(), d.as_slice()));
+impl Simulation {
+    pub(super) fn new(
+        case: &str,
+        summary: &impl Serialize,
+        health: &crate::dynamics::health::NumericalHealth,
+        (histories, recorder): (Vec<String>, crate::dynamics::observers::Recorder),
+        line: String,
+    ) -> crate::Result<Simulation> {
+        let other = |e: serde_json::Error| Error::Other(e.to_string());
+        Ok(Simulation {
+            case: case.to_string(),
+            summary_json: serde_json::to_string_pretty(summary).map_err(other)?,
+            summary: serde_json::to_value(summary).map_err(other)?,
+            health: health.clone(),
+            histories,
+            recorder,
+            line,
+        })
     }
-    write_parquet(&out.join("histories.parquet"), &cols)
+
+    /// `dir/summary.json` and `dir/histories.parquet` (time plus the recorded channels),
+    /// atomically; `dir` is created if missing.
+    pub fn write(&self, dir: &std::path::Path) -> crate::Result<()> {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let json = format!("{}\n", self.summary_json);
+        write_atomic(&dir.join("summary.json"), json.as_bytes())?;
+        let mut cols: Vec<(&str, &[f64])> = vec![("time_s", &self.recorder.time)];
+        for (n, d) in self.histories.iter().zip(&self.recorder.data) {
+            cols.push((n.as_str(), d.as_slice()));
+        }
+        write_parquet(&dir.join("histories.parquet"), &cols)
+    }
+
+    /// The warnings of an unhealthy run (numerical health, the step check's error estimate).
+    pub fn warnings(&self) -> Vec<String> {
+        let step = self.health.step_error.as_ref();
+        crate::dynamics::simulate::health_warning(&self.health)
+            .into_iter()
+            .chain(step.and_then(crate::dynamics::step_error::step_error_warning))
+            .collect()
+    }
 }
 
-impl SimulateArgs {
-    /// The simulated duration and seed: the command line's overrides, else the case's; the
-    /// duration must outlast the case's settling time.
+/// What `simulate` may change about a case (the command's options).
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    /// The simulated duration instead of the case's, s.
+    pub duration_s: Option<f64>,
+    /// The seed instead of the case's.
+    pub seed: Option<u64>,
+    /// Also run at half the time step and estimate the integration error (`model: vehicle`).
+    pub step_check: bool,
+}
+
+impl Options {
+    /// The simulated duration and seed: the overrides, else the case's; the duration must
+    /// outlast the case's settling time.
     pub(crate) fn duration_and_seed(&self, case: &CaseSpec) -> crate::Result<(f64, u64)> {
         let duration = self.duration_s.unwrap_or(case.duration_s);
         if case.settle_s >= duration {
@@ -155,14 +175,74 @@ impl SimulateArgs {
 }
 
 pub fn run(a: SimulateArgs) -> crate::Result<u8> {
-    let mut cli = Validator::for_cli();
-    cli.optional("--duration-s", a.duration_s, |v, f, x| {
-        v.range(f, x, 1e-4, 600.0)
-    });
-    cli.finish()?;
-    let loaded = config::load::<CaseSpec>("case", &a.case)?;
+    let loaded = config::load::<CaseSpec>("case", &a.case);
+    let options = Options {
+        duration_s: a.duration_s,
+        seed: a.seed,
+        step_check: a.step_check,
+    };
+    check_options(&options)?;
+    let loaded = loaded?;
     // Before any simulation: an unusable output folder is found now, not after the run.
     crate::report_io::check_output_dir(&a.out, "--out")?;
+    let mode = super::progress::Mode::detect(a.quiet);
+    let bar: std::cell::RefCell<Option<(String, super::progress::Reporter)>> = Default::default();
+    let mut progress = |label: &str, f: f64| {
+        let mut b = bar.borrow_mut();
+        if b.as_ref().is_none_or(|(l, _)| l != label) {
+            if let Some((_, old)) = b.take() {
+                old.finish();
+            }
+            *b = Some((
+                label.to_string(),
+                super::progress::Reporter::single(mode, label.into()),
+            ));
+        }
+        if let Some((_, r)) = b.as_ref() {
+            r.fraction(f);
+        }
+    };
+    let sim = simulate(&loaded, &options, &mut progress);
+    if let Some((_, r)) = bar.borrow_mut().take() {
+        r.finish();
+    }
+    let sim = sim?;
+    sim.write(&a.out)?;
+    for w in sim.warnings() {
+        eprintln!("{w}");
+    }
+    let title = format!("Simulation: {}", sim.case);
+    match a.output.get() {
+        super::output_format::OutputFormat::Json => println!("{}", sim.summary_json),
+        f => super::output_format::emit(f, &title, &sim.summary, || {
+            println!("{}", sim.line);
+            println!(
+                "wrote {}/summary.json and histories.parquet",
+                a.out.display()
+            );
+        })?,
+    }
+    Ok(super::EXIT_OK)
+}
+
+/// The options' own checks (`run` reports them before a bad case file).
+fn check_options(o: &Options) -> crate::Result<()> {
+    let mut cli = Validator::for_cli();
+    cli.optional("--duration-s", o.duration_s, |v, f, x| {
+        v.range(f, x, 1e-4, 600.0)
+    });
+    cli.finish()
+}
+
+/// `simulate`'s computation without its output (the Python package calls it too): the case
+/// (`model: wheelset` or `vehicle`) with its vehicle and track run, `progress(label, fraction)`
+/// told how far (the label names the phase: the run, then the step check).
+pub fn simulate(
+    loaded: &config::Loaded<CaseSpec>,
+    options: &Options,
+    progress: &mut dyn FnMut(&str, f64),
+) -> crate::Result<Simulation> {
+    check_options(options)?;
     let case = &loaded.value;
     let vehicle =
         config::load_referenced::<VehicleSpec, _>("vehicle", &case.vehicle, &loaded, "vehicle")?
@@ -170,9 +250,9 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
     let track =
         config::load_referenced::<TrackSpec, _>("track", &case.track, &loaded, "track")?.value;
     if case.model == CaseModel::Vehicle {
-        return super::simulate_vehicle::run(&a, &loaded, &vehicle, &track);
+        return super::simulate_vehicle::simulate(loaded, options, &vehicle, &track, progress);
     }
-    if a.step_check {
+    if options.step_check {
         return Err(
             crate::InputError::new("the step check needs a `model: vehicle` case")
                 .field("--step-check")
@@ -197,7 +277,7 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
             }
         }
     }
-    let (duration, seed) = a.duration_and_seed(case)?;
+    let (duration, seed) = options.duration_and_seed(case)?;
     let dips = case
         .excitation
         .dipped_joints
@@ -218,12 +298,7 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
             .map(Harmonic::from)
             .collect(),
     );
-    std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
-    let bar = super::progress::Reporter::single(
-        super::progress::Mode::detect(a.quiet),
-        format!("simulating {}", case.name),
-    );
-    let progress = |f: f64| bar.fraction(f);
+    let label = format!("simulating {}", case.name);
     let result = run_wheelset(
         WheelsetRun {
             vehicle: &vehicle,
@@ -238,9 +313,8 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
             rail: Box::new(rail),
             wheel: Box::new(wheel),
         },
-        progress,
+        |f| progress(&label, f),
     )?;
-    bar.finish();
     let stat = |name: &str| {
         let i = result
             .channel_names
@@ -307,13 +381,11 @@ pub fn run(a: SimulateArgs) -> crate::Result<u8> {
         result.run.time_step_s,
         summary.realtime_factor
     );
-    finish(
-        &a,
+    Simulation::new(
         &case.name,
         &summary,
         &summary.numerical_health,
-        (&result.recorded, &result.recorder),
-        &line,
-    )?;
-    Ok(super::EXIT_OK)
+        (result.recorded, result.recorder),
+        line,
+    )
 }

@@ -1,7 +1,7 @@
 //! `simulate` for `model: vehicle` cases: the full coupled model → summary.json (peak roller
 //! loads, Fig. 20 position maxima, spectra, row alternation) and histories.parquet.
 
-use super::simulate::SimulateArgs;
+use super::simulate::{Options, Simulation};
 use crate::config::{self, track::TrackSpec, BearingSpec, CaseSpec, Loaded, VehicleSpec};
 use crate::dynamics::coupled::channel_names_for;
 use crate::dynamics::vehicle_case::{
@@ -104,12 +104,14 @@ fn load_spectrum(name: &str, loaded: &Loaded<CaseSpec>) -> Result<Spectrum, Erro
     })
 }
 
-pub fn run(
-    a: &SimulateArgs,
+/// [`super::simulate::simulate`] of a `model: vehicle` case.
+pub(super) fn simulate(
     loaded: &Loaded<CaseSpec>,
+    options: &Options,
     vehicle: &VehicleSpec,
     track: &TrackSpec,
-) -> crate::Result<u8> {
+    progress: &mut dyn FnMut(&str, f64),
+) -> crate::Result<Simulation> {
     let case = &loaded.value;
     let Some(bearing_ref) = &case.bearing else {
         return Err(config::field_error(
@@ -124,18 +126,13 @@ pub fn run(
     check_curve(loaded, vehicle)?;
     let names = channel_names_for(&bearing);
     let record = recorded_channels(loaded, &names)?;
-    let (duration, seed) = a.duration_and_seed(case)?;
+    let (duration, seed) = options.duration_and_seed(case)?;
     let measured_wheels = measured_wheels(loaded, vehicle)?;
     let spectrum = match &case.excitation.track_irregularity {
         Some(t) => Some(load_spectrum(&t.spectrum, loaded)?),
         None => None,
     };
-    std::fs::create_dir_all(&a.out).map_err(|e| Error::io(&a.out, e))?;
-    let bar = super::progress::Reporter::single(
-        super::progress::Mode::detect(a.quiet),
-        format!("simulating {}", case.name),
-    );
-    let progress = |f: f64| bar.fraction(f);
+    let label = format!("simulating {}", case.name);
     let inputs = |case, record: Vec<usize>| VehicleCaseInputs {
         case,
         vehicle,
@@ -147,16 +144,11 @@ pub fn run(
         record,
         measured_wheels: measured_wheels.clone(),
     };
-    let r = run_vehicle_case(inputs(case, record.clone()), progress)?;
-    bar.finish();
+    let r = run_vehicle_case(inputs(case, record.clone()), |f| progress(&label, f))?;
     let mut summary = summarise(case, &r, &record, &names, seed, duration);
-    if a.step_check {
-        let bar = super::progress::Reporter::single(
-            super::progress::Mode::detect(a.quiet),
-            format!("step check of {} at half the step", case.name),
-        );
-        let e = step_check(inputs(case, Vec::new()), &r, |f: f64| bar.fraction(f))?;
-        bar.finish();
+    if options.step_check {
+        let label = format!("step check of {} at half the step", case.name);
+        let e = step_check(inputs(case, Vec::new()), &r, |f| progress(&label, f))?;
         summary.numerical_health.step_error = Some(e);
     }
     let line = format!(
@@ -168,15 +160,13 @@ pub fn run(
         r.info.run.time_step_s,
         summary.realtime_factor
     );
-    super::simulate::finish(
-        a,
+    Simulation::new(
         &case.name,
         &summary,
         &summary.numerical_health,
-        (&summary.histories, &r.recorder),
-        &line,
-    )?;
-    Ok(super::EXIT_OK)
+        (summary.histories.clone(), r.recorder),
+        line,
+    )
 }
 
 /// A curve that no steady equilibrium can take is refused before the static solve (the same

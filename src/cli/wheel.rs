@@ -220,7 +220,7 @@ fn strongest(orders: &[OrderOut], n: usize) -> Vec<&OrderOut> {
 
 const SHOWN: usize = 10;
 
-fn text(r: &WheelSpectrumReport) -> String {
+pub fn text(r: &WheelSpectrumReport) -> String {
     let mut s = format!(
         "{}: {} wheel(s), {} layout, positions {}, deviations in {}{}\n",
         r.file,
@@ -294,7 +294,7 @@ fn text(r: &WheelSpectrumReport) -> String {
     s
 }
 
-fn markdown(r: &WheelSpectrumReport) -> String {
+pub fn markdown(r: &WheelSpectrumReport) -> String {
     let mut s = format!("## Wheel out-of-roundness: `{}`\n\n", r.file);
     s.push_str("| wheel | track | samples | RMS µm | peak to peak µm | dominant order | its amplitude µm | its level dB re 1 µm |\n");
     s.push_str("|---|---|---:|---:|---:|---:|---:|---:|\n");
@@ -383,12 +383,15 @@ fn check_diameter_flag(m: &MeasuredWheels, flag: Option<f64>) -> crate::Result<(
     .into())
 }
 
-pub fn run(a: WheelArgs) -> crate::Result<u8> {
-    if let Some(p) = &a.plot {
-        crate::report_io::check_output_file(p, "--plot")?;
-        crate::report_io::check_not_an_input(p, "--plot", &[&a.file])?;
-    }
-    if let Some(d) = a.wheel_diameter_mm {
+/// `wheel`'s computation without its output (the Python package calls it too): the options
+/// checked (`--wheel-diameter-mm` in range and agreeing with the file, `--max-order` in range),
+/// the file read and its order spectrum.
+pub fn spectrum(
+    file: &std::path::Path,
+    wheel_diameter_mm: Option<f64>,
+    max_order: Option<u32>,
+) -> crate::Result<WheelSpectrumReport> {
+    if let Some(d) = wheel_diameter_mm {
         let (lo, hi) = mw::DIAMETER_RANGE_MM;
         if !(d.is_finite() && (lo..=hi).contains(&d)) {
             return Err(
@@ -399,7 +402,7 @@ pub fn run(a: WheelArgs) -> crate::Result<u8> {
             );
         }
     }
-    if let Some(k) = a.max_order {
+    if let Some(k) = max_order {
         if !(1..=mw::MAX_SPECTRUM_ORDER).contains(&k) {
             return Err(crate::InputError::new(format!(
                 "must be in [1, {}]",
@@ -410,9 +413,17 @@ pub fn run(a: WheelArgs) -> crate::Result<u8> {
             .into());
         }
     }
-    let m = mw::read(&a.file, a.wheel_diameter_mm)?;
-    check_diameter_flag(&m, a.wheel_diameter_mm)?;
-    let r = spectrum_report(&m, a.max_order);
+    let m = mw::read(file, wheel_diameter_mm)?;
+    check_diameter_flag(&m, wheel_diameter_mm)?;
+    Ok(spectrum_report(&m, max_order))
+}
+
+pub fn run(a: WheelArgs) -> crate::Result<u8> {
+    if let Some(p) = &a.plot {
+        crate::report_io::check_output_file(p, "--plot")?;
+        crate::report_io::check_not_an_input(p, "--plot", &[&a.file])?;
+    }
+    let r = spectrum(&a.file, a.wheel_diameter_mm, a.max_order)?;
     if let Some(p) = &a.plot {
         crate::report_io::write_atomic(p, plot_svg(&r).as_bytes())?;
     }

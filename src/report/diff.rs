@@ -218,6 +218,20 @@ fn reference(r: &Report, path: &Path) -> ReportRef {
     }
 }
 
+/// `--max-l10-drop-pct` (the Python package's `max_l10_drop_pct`): a percentage in [0, 100].
+pub fn check_max_l10_drop_pct(p: Option<f64>) -> Result<(), Error> {
+    match p {
+        Some(p) if !(p.is_finite() && (0.0..=100.0).contains(&p)) => Err(crate::InputError::new(
+            "must be a percentage in [0, 100] (the largest allowed drop of l10_km against the \
+             baseline)",
+        )
+        .field("--max-l10-drop-pct")
+        .value(p)
+        .into()),
+        _ => Ok(()),
+    }
+}
+
 /// Compare two reports (comparability is checked first: exit-2 error otherwise).
 pub fn diff(
     base: &Report,

@@ -307,8 +307,8 @@ pub fn exceedance(r: &Report) -> Table {
         .s("basis", basis)
 }
 
-/// Write the four tables into `dir`, each with the report's metadata.
-pub fn write_all(r: &Report, dir: &Path) -> crate::Result<()> {
+/// The four tables by file stem, each with the report's metadata, as [`write_all`] writes them.
+pub fn all(r: &Report) -> [(&'static str, Table); 4] {
     let meta = |t: Table| {
         t.report_meta(
             &r.tool.version,
@@ -317,8 +317,18 @@ pub fn write_all(r: &Report, dir: &Path) -> crate::Result<()> {
             &r.route.name,
         )
     };
-    meta(conditions(r)).write(dir, "conditions")?;
-    meta(bearings(r)).write(dir, "bearings")?;
-    meta(rows(r)).write(dir, "rows")?;
-    meta(exceedance(r)).write(dir, "exceedance")
+    [
+        ("conditions", meta(conditions(r))),
+        ("bearings", meta(bearings(r))),
+        ("rows", meta(rows(r))),
+        ("exceedance", meta(exceedance(r))),
+    ]
+}
+
+/// Write the four tables into `dir`, each with the report's metadata.
+pub fn write_all(r: &Report, dir: &Path) -> crate::Result<()> {
+    for (stem, t) in all(r) {
+        t.write(dir, stem)?;
+    }
+    Ok(())
 }
