@@ -245,10 +245,10 @@ pub fn simulate(
     check_options(options)?;
     let case = &loaded.value;
     let vehicle =
-        config::load_referenced::<VehicleSpec, _>("vehicle", &case.vehicle, &loaded, "vehicle")?
+        config::load_referenced::<VehicleSpec, _>("vehicle", &case.vehicle, loaded, "vehicle")?
             .value;
     let track =
-        config::load_referenced::<TrackSpec, _>("track", &case.track, &loaded, "track")?.value;
+        config::load_referenced::<TrackSpec, _>("track", &case.track, loaded, "track")?.value;
     if case.model == CaseModel::Vehicle {
         return super::simulate_vehicle::simulate(loaded, options, &vehicle, &track, progress);
     }
@@ -265,7 +265,7 @@ pub fn simulate(
             Some(j) => record.push(j),
             None => {
                 return Err(config::field_error(
-                    &loaded,
+                    loaded,
                     &format!("output.channels[{i}]"),
                     ch,
                     format!(
