@@ -71,7 +71,7 @@ pub struct PlanArgs {
 }
 
 /// The samples of `plan --uncertainty`: the design and every sample's route and sweep.
-struct PlanStudy {
+pub struct PlanStudy {
     inputs: Vec<crate::config::uncertainty::UncertainInput>,
     seed: u64,
     values: Vec<Vec<f64>>,
@@ -79,7 +79,7 @@ struct PlanStudy {
 }
 
 /// `--uncertainty`'s samples, checked before any simulation; None without the flag.
-fn plan_study(
+pub fn plan_study(
     a: &PlanArgs,
     inputs: &route::RouteInputs,
     intervals: &[f64],
@@ -163,10 +163,7 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
     let threads = threads_or_cores(a.exec.threads)?;
     let rules = crate::rules::load(&a.rules)?;
     if !a.uncertainty {
-        rules.refuse_study_rules(
-            "plan",
-            "add --uncertainty to judge them over the route's uncertainty design",
-        )?;
+        rules.refuse_study_rules("plan", PLAN_STUDY_REMEDY)?;
     }
     let intervals = sweep::parse_intervals(&a.intervals_km, "--intervals-km")?;
     let mut inputs = route::load(&a.route)?;
@@ -174,10 +171,9 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
         inputs = route::with_measured_wheels(&inputs, p)?;
     }
     route::print_warnings(&inputs);
-    let costs = cost_source(&a, &inputs)?;
+    let costs = cost_source(a.costs.as_deref(), &inputs)?;
     let sw = sweep::expand_sweep(&inputs, &intervals)?;
     let study = plan_study(&a, &inputs, &intervals)?;
-    let (ids, conditions) = all_conditions(&sw, study.as_ref());
     let name = inputs.route.value.name.clone();
     if a.dry_run {
         let sweep = DrySweep {
@@ -191,7 +187,7 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
                     polygon_states_km: p.expansion.nodes.iter().map(|n| n.mileage_km).collect(),
                 })
                 .collect(),
-            distinct_conditions: ids.len(),
+            distinct_conditions: all_conditions(&sw, study.as_ref()).0.len(),
         };
         super::output_format::emit(
             a.output.get(),
@@ -225,62 +221,110 @@ pub fn run(a: PlanArgs) -> crate::Result<u8> {
     let cache = a.exec.cache()?;
     let bar =
         super::progress::Reporter::new(super::progress::Mode::detect(a.exec.quiet), "condition");
-    // The longest interval uses every polygon state of the sweep: it names a failing condition.
-    let last = sw.points.last().expect("at least one interval");
-    let (results, stats) = execute(&conditions, &ids, cache.as_ref(), threads, &bar)
-        .map_err(|e| super::run::with_segments(e, &last.inputs, &last.expansion))?;
-    bar.finish();
-    let by_id: HashMap<&str, &ConditionResult> =
-        ids.iter().map(|s| s.as_str()).zip(results.iter()).collect();
-    let nominal_rules = plan::uncertain::plain_rules(&rules);
-    let mut plan = plan::build::build_plan(
-        &inputs,
-        &sw,
-        &intervals,
-        &nominal_rules,
-        &by_id,
-        &stats,
+    let sweep = SweepPlan {
+        inputs: &inputs,
+        sweep: &sw,
+        intervals: &intervals,
+        rules: &rules,
+        costs: costs.as_ref(),
         threads,
-        start,
-        a.interval_reports.then_some(out.as_path()),
-        costs.as_ref(),
-    )?;
-    if let Some(s) = &study {
-        plan::uncertain::apply(
-            &mut plan,
-            &rules,
-            &plan::uncertain::StudySweeps {
-                inputs: &s.inputs,
-                seed: s.seed,
-                values: &s.values,
-                sweeps: &s.sweeps,
-            },
-            &plan::uncertain::Execution {
-                by_id: &by_id,
-                stats: &stats,
-                threads,
-                start,
-            },
-            costs.as_ref(),
-        )?;
-        plan.conditions = ids.len();
-        plan.timing = stats.timing(
-            start.elapsed().as_secs_f64(),
-            threads,
-            std::env::args().collect(),
-        );
-    }
+        study: study.as_ref(),
+    };
+    let interval_reports = a.interval_reports.then_some(out.as_path());
+    let (plan, stats) = sweep.simulate(cache.as_ref(), &bar, start, interval_reports)?;
+    bar.finish();
     write_and_print(&plan, &stats, &out, start, a.output.get())?;
     Ok(exit_code(&plan))
 }
 
-/// The plan's costs: `--costs` (which replaces the route's `maintenance:` block, said on
-/// stderr), else the route's block, else none.
-fn cost_source(
-    a: &PlanArgs,
+/// What to do instead of a plan without samples for rules with study statistics.
+const PLAN_STUDY_REMEDY: &str =
+    "add --uncertainty to judge them over the route's uncertainty design";
+
+/// A plan's inputs, loaded and checked: the sweep of the route over the intervals.
+pub struct SweepPlan<'a> {
+    pub inputs: &'a route::RouteInputs,
+    pub sweep: &'a sweep::Sweep,
+    pub intervals: &'a [f64],
+    pub rules: &'a crate::rules::RuleSet,
+    pub costs: Option<&'a plan::build::CostSource>,
+    pub threads: usize,
+    /// `--uncertainty`: the samples whose sweeps judge the recommendation.
+    pub study: Option<&'a PlanStudy>,
+}
+
+impl SweepPlan<'_> {
+    /// `plan`'s computation without its output (the Python package calls it too): the distinct
+    /// conditions of the sweep simulated once (through `cache`), the plan built from them (wall
+    /// time from `start`; each interval's report into `interval_reports/intervals/<km>/`).
+    pub fn simulate(
+        &self,
+        cache: Option<&route::cache::Cache>,
+        progress: &dyn route::execute::Progress,
+        start: Instant,
+        interval_reports: Option<&Path>,
+    ) -> crate::Result<(Plan, ExecutionStats)> {
+        if self.study.is_none() {
+            self.rules.refuse_study_rules("plan", PLAN_STUDY_REMEDY)?;
+        }
+        let sw = self.sweep;
+        let (ids, conditions) = all_conditions(sw, self.study);
+        // The longest interval uses every polygon state of the sweep: it names a failing condition.
+        let last = sw.points.last().expect("at least one interval");
+        let (results, stats) = execute(&conditions, &ids, cache, self.threads, progress)
+            .map_err(|e| super::run::with_segments(e, &last.inputs, &last.expansion))?;
+        let by_id: HashMap<&str, &ConditionResult> =
+            ids.iter().map(|s| s.as_str()).zip(results.iter()).collect();
+        let nominal_rules = plan::uncertain::plain_rules(self.rules);
+        let mut plan = plan::build::build_plan(
+            self.inputs,
+            sw,
+            self.intervals,
+            &nominal_rules,
+            &by_id,
+            &stats,
+            self.threads,
+            start,
+            interval_reports,
+            self.costs,
+        )?;
+        if let Some(s) = self.study {
+            plan::uncertain::apply(
+                &mut plan,
+                self.rules,
+                &plan::uncertain::StudySweeps {
+                    inputs: &s.inputs,
+                    seed: s.seed,
+                    values: &s.values,
+                    sweeps: &s.sweeps,
+                },
+                &plan::uncertain::Execution {
+                    by_id: &by_id,
+                    stats: &stats,
+                    threads: self.threads,
+                    start,
+                },
+                self.costs,
+            )?;
+            plan.conditions = ids.len();
+            plan.timing = stats.timing(
+                start.elapsed().as_secs_f64(),
+                self.threads,
+                std::env::args().collect(),
+            );
+        }
+        Ok((plan, stats))
+    }
+}
+
+/// The plan's costs: `costs` (the `--costs` file, path or built-in name, which replaces the
+/// route's `maintenance:` block, said on stderr), else the route's block, else none.
+pub fn cost_source(
+    costs: Option<&str>,
     inputs: &route::RouteInputs,
 ) -> crate::Result<Option<plan::build::CostSource>> {
-    let costs = match &a.costs {
+    let given = costs.is_some();
+    let costs = match costs {
         Some(name) => Some(costs_file(name, inputs)?),
         None => plan::build::CostSource::of_route(inputs),
     };
@@ -293,11 +337,7 @@ fn cost_source(
             c.source,
             m.path.display()
         ))
-        .field(if a.costs.is_some() {
-            "--costs"
-        } else {
-            "maintenance"
-        })
+        .field(if given { "--costs" } else { "maintenance" })
         .into());
     }
     Ok(costs)

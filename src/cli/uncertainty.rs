@@ -1,7 +1,7 @@
 //! `axlelife uncertainty ROUTE [--samples N] [--method lhs|sobol] [--seed S] [--rules R] [--out
 //! DIR]`: the route assessed at every sample of a seeded Latin hypercube or Saltelli design over
-//! its `uncertainty:` inputs. Checks everything first (exit 2 before any simulation), simulates the distinct
-//! conditions of all samples once (through the cache: inputs that change only the life
+//! its `uncertainty:` inputs. Checks everything first (exit 2 before any simulation), simulates
+//! the distinct conditions of all samples once (through the cache: inputs that change only the life
 //! calculation simulate nothing new), aggregates each sample's report as `run` does, and writes
 //! uncertainty.json, uncertainty.md, uncertainty.html and every sample's report
 //! (`samples/NNNN.json`). Exit 0; 1 when a rule given with `--rules` fails over the samples; 2
@@ -37,7 +37,8 @@ pub struct UncertaintyArgs {
     #[arg(long)]
     pub rules: Option<String>,
     /// Output folder (a directory, created if missing; default
-    /// `reports/<route-name>-uncertainty`): uncertainty.json, uncertainty.md, uncertainty.html.
+    /// `reports/<route-name>-uncertainty`): uncertainty.json, uncertainty.md, uncertainty.html
+    /// and samples/ (every sample's report).
     #[arg(long)]
     pub out: Option<PathBuf>,
     #[command(flatten)]
@@ -46,33 +47,36 @@ pub struct UncertaintyArgs {
     pub output: super::output_format::FormatArgs,
 }
 
-/// The design's method, with `--samples` checked against the runs it makes for `inputs`
-/// inputs.
-fn check_args(a: &UncertaintyArgs, inputs: usize) -> crate::Result<uncertainty::Method> {
-    let Some(method) = uncertainty::Method::parse(&a.method) else {
-        return Err(InputError::new("allowed: lhs, sobol")
+/// `--method`, parsed.
+fn parse_method(method: &str) -> crate::Result<uncertainty::Method> {
+    uncertainty::Method::parse(method).ok_or_else(|| {
+        InputError::new("allowed: lhs, sobol")
             .field("--method")
-            .value(&a.method)
-            .into());
-    };
-    let runs = method.runs(a.samples, inputs);
-    if a.samples == 0 || runs > uncertainty::MAX_SAMPLES {
+            .value(method)
+            .into()
+    })
+}
+
+/// `--samples` checked against the runs `method` makes for `inputs` inputs.
+fn check_samples(samples: usize, method: uncertainty::Method, inputs: usize) -> crate::Result<()> {
+    let runs = method.runs(samples, inputs);
+    if samples == 0 || runs > uncertainty::MAX_SAMPLES {
         let msg = match method {
             uncertainty::Method::Lhs => format!("must be 1–{}", uncertainty::MAX_SAMPLES),
             uncertainty::Method::Sobol => format!(
                 "must be 1–{}: `sobol` runs N(d + 2) = {runs} route assessments for N = {} and \
                  d = {inputs} inputs, at most {}",
                 uncertainty::MAX_SAMPLES / (inputs + 2),
-                a.samples,
+                samples,
                 uncertainty::MAX_SAMPLES
             ),
         };
         return Err(InputError::new(msg)
             .field("--samples")
-            .value(a.samples)
+            .value(samples)
             .into());
     }
-    Ok(method)
+    Ok(())
 }
 
 type Samples = Vec<(route::RouteInputs, route::expand::Expansion)>;
@@ -95,11 +99,39 @@ fn build_samples(
     Ok((samples, all))
 }
 
-pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
-    let start = Instant::now();
-    let threads = threads_or_cores(a.exec.threads)?;
-    let rules = a.rules.as_deref().map(crate::rules::load).transpose()?;
-    let base = route::load(&a.route)?;
+/// A study loaded and checked, before anything is simulated: the design's values and every
+/// sample's route.
+pub struct Design {
+    pub threads: usize,
+    pub rules: Option<crate::rules::RuleSet>,
+    pub base: route::RouteInputs,
+    pub inputs: Vec<crate::config::uncertainty::UncertainInput>,
+    pub method: uncertainty::Method,
+    /// `--samples`: the points (LHS) or base points (Sobol) of the design.
+    pub points: usize,
+    pub seed: u64,
+    /// `values[run][input]`.
+    pub values: Vec<Vec<f64>>,
+    samples: Samples,
+    conditions: BTreeMap<String, route::condition::Condition>,
+}
+
+/// Everything `uncertainty` checks before simulating (in this order: the method, threads,
+/// rules, the route from `load_route`, its `uncertainty:` block and `samples` against the
+/// design's runs), and the design built: `samples` points of a Latin hypercube (`lhs`) or base
+/// points of Saltelli's design (`sobol`), seeded by `seed` or the route's seed.
+pub fn design(
+    samples: usize,
+    method: &str,
+    seed: Option<u64>,
+    rules: Option<&str>,
+    threads: Option<usize>,
+    load_route: impl FnOnce() -> crate::Result<route::RouteInputs>,
+) -> crate::Result<Design> {
+    let method = parse_method(method)?;
+    let threads = threads_or_cores(threads)?;
+    let rules = rules.map(crate::rules::load).transpose()?;
+    let base = load_route()?;
     let spec = base.route.value.uncertainty.clone().ok_or_else(|| {
         crate::config::field_error(
             &base.route,
@@ -108,59 +140,107 @@ pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
             "the route has no uncertainty: block (inputs with their distributions)",
         )
     })?;
-    let method = check_args(&a, spec.inputs.len())?;
+    check_samples(samples, method, spec.inputs.len())?;
     uncertain::check(&base)?;
-    let seed = a.seed.unwrap_or(base.route.value.seed);
-    let values = uncertainty::design(method, &spec.inputs, a.samples, seed);
-    let (samples, all) = build_samples(&base, &spec.inputs, &values)?;
-    let name = base.route.value.name.clone();
+    let seed = seed.unwrap_or(base.route.value.seed);
+    let values = uncertainty::design(method, &spec.inputs, samples, seed);
+    let (sample_routes, conditions) = build_samples(&base, &spec.inputs, &values)?;
+    Ok(Design {
+        threads,
+        rules,
+        base,
+        inputs: spec.inputs,
+        method,
+        points: samples,
+        seed,
+        values,
+        samples: sample_routes,
+        conditions,
+    })
+}
+
+impl Design {
+    /// The route's design life, km (the study's tables are read against it).
+    pub fn design_km(&self) -> f64 {
+        self.base.route.value.service.design_km()
+    }
+
+    /// `uncertainty`'s computation without its output (the Python package calls it too): the
+    /// distinct conditions of all samples simulated once (through `cache`), each sample's
+    /// report aggregated as `run` does and sealed, and the study summarised (wall time from
+    /// `start`). Returns the study and the samples' reports, which are written beside it.
+    pub fn simulate(
+        &self,
+        cache: Option<&route::cache::Cache>,
+        progress: &dyn route::execute::Progress,
+        start: Instant,
+        command_line: Vec<String>,
+    ) -> crate::Result<(uncertainty::Study, Vec<crate::report::Report>)> {
+        let threads = self.threads;
+        let (ids, conditions): (Vec<String>, Vec<_>) = self
+            .conditions
+            .iter()
+            .map(|(id, c)| (id.clone(), c.clone()))
+            .unzip();
+        let (results, stats) =
+            route::execute::execute(&conditions, &ids, cache, threads, progress)?;
+        let by_id: BTreeMap<&str, &route::condition::ConditionResult> =
+            ids.iter().map(String::as_str).zip(results.iter()).collect();
+        let reports = self
+            .samples
+            .iter()
+            .map(|(inputs, exp)| {
+                let res: Vec<_> = exp
+                    .ids
+                    .iter()
+                    .map(|id| by_id[id.as_str()].clone())
+                    .collect();
+                let mut r = route::aggregate::aggregate(inputs, exp, &res, &stats, threads, 0.0)?;
+                crate::report::verify::seal(&mut r);
+                Ok(r)
+            })
+            .collect::<crate::Result<Vec<_>>>()?;
+        let study = uncertainty::summarise(
+            StudyInputs {
+                route: &self.base.route.value.name,
+                input_digest: &self.base.input_digest,
+                method: self.method,
+                points: self.points,
+                seed: self.seed,
+                inputs: &self.inputs,
+                values: &self.values,
+                rules: self.rules.as_ref(),
+                conditions: ids.len(),
+                timing: stats.timing(start.elapsed().as_secs_f64(), threads, command_line),
+            },
+            &reports,
+        )?;
+        Ok((study, reports))
+    }
+}
+
+pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
+    let start = Instant::now();
+    let d = design(
+        a.samples,
+        &a.method,
+        a.seed,
+        a.rules.as_deref(),
+        a.exec.threads,
+        || route::load(&a.route),
+    )?;
+    let name = d.base.route.value.name.clone();
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("reports").join(format!("{name}-uncertainty")));
     crate::report_io::check_output_dir(&out, "--out")?;
-    let (ids, conditions): (Vec<String>, Vec<_>) = all.into_iter().unzip();
     let cache = a.exec.cache()?;
     let bar =
         super::progress::Reporter::new(super::progress::Mode::detect(a.exec.quiet), "condition");
-    let (results, stats) =
-        route::execute::execute(&conditions, &ids, cache.as_ref(), threads, &bar)?;
+    let (study, reports) = d.simulate(cache.as_ref(), &bar, start, std::env::args().collect())?;
     bar.finish();
-    let by_id: BTreeMap<&str, &route::condition::ConditionResult> =
-        ids.iter().map(String::as_str).zip(results.iter()).collect();
-    let reports = samples
-        .iter()
-        .map(|(inputs, exp)| {
-            let res: Vec<_> = exp
-                .ids
-                .iter()
-                .map(|id| by_id[id.as_str()].clone())
-                .collect();
-            let mut r = route::aggregate::aggregate(inputs, exp, &res, &stats, threads, 0.0)?;
-            crate::report::verify::seal(&mut r);
-            Ok(r)
-        })
-        .collect::<crate::Result<Vec<_>>>()?;
-    let design_km = base.route.value.service.design_km();
-    let study = uncertainty::summarise(
-        StudyInputs {
-            route: &name,
-            input_digest: &base.input_digest,
-            method,
-            points: a.samples,
-            seed,
-            inputs: &spec.inputs,
-            values: &values,
-            rules: rules.as_ref(),
-            conditions: ids.len(),
-            timing: stats.timing(
-                start.elapsed().as_secs_f64(),
-                threads,
-                std::env::args().collect(),
-            ),
-        },
-        &reports,
-    )?;
+    let design_km = d.design_km();
     uncertainty::render::write_all(&study, &reports, design_km, &out)?;
     super::output_format::emit(
         a.output.get(),
