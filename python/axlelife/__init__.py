@@ -450,7 +450,8 @@ class Uncertainty:
         return self._native.html()
 
     def write(self, dir: PathArg) -> Path:
-        """Write uncertainty.json, uncertainty.md and uncertainty.html into ``dir``."""
+        """Write uncertainty.json, uncertainty.md, uncertainty.html and ``samples/`` (every
+        sample's report) into ``dir``."""
         return _write(self._native, dir)
 
     def _repr_html_(self) -> str:
@@ -585,7 +586,9 @@ def uncertainty(
     no_cache: bool = False,
 ) -> Uncertainty:
     """Uncertainty study, as ``axlelife uncertainty ROUTE --samples N``: the route at every
-    sample of a seeded Latin hypercube over its ``uncertainty:`` inputs."""
+    sample of a seeded Latin hypercube (``method="lhs"``) or Saltelli design (``"sobol"``, N(d +
+    2) runs with Sobol' indices) over its ``uncertainty:`` inputs; with ``rules``, the rules
+    judged over the samples (``quantile:``, ``min_pass_probability:``)."""
     src, origin = _source(route)
     return Uncertainty(
         _with_progress(

@@ -16,17 +16,28 @@ WHEELS = REPO / "profiles" / "wheels" / "measured-example.csv"
 
 
 def same_folder(a: Path, b: Path, json_name: str) -> None:
-    """Two output folders hold the same files with the same bytes (timing masked)."""
+    """Two output folders hold the same files with the same bytes (timing masked), subfolders
+    (an uncertainty study's samples/) included: there every .json is a report."""
     names = sorted(p.name for p in a.iterdir())
     assert names == sorted(p.name for p in b.iterdir())
     for n in names:
-        x, y = (a / n).read_bytes(), (b / n).read_bytes()
-        if n == json_name:
-            assert mask_json_timing(x.decode()) == mask_json_timing(y.decode()), n
-        elif n.endswith((".md", ".html")):
-            assert mask_timing_line(x.decode()) == mask_timing_line(y.decode()), n
-        else:
-            assert x == y, n
+        if (a / n).is_dir():
+            for m in sorted(p.name for p in (a / n).iterdir()):
+                same_folder_file(a / n / m, b / n / m, m.endswith(".json"))
+            continue
+        same_folder_file(a / n, b / n, n == json_name)
+
+
+def same_folder_file(a: Path, b: Path, is_json: bool) -> None:
+    """One file of two output folders: the same bytes, timing masked."""
+    x, y = a.read_bytes(), b.read_bytes()
+    n = a.name
+    if is_json:
+        assert mask_json_timing(x.decode()) == mask_json_timing(y.decode()), n
+    elif n.endswith((".md", ".html")):
+        assert mask_timing_line(x.decode()) == mask_timing_line(y.decode()), n
+    else:
+        assert x == y, n
 
 
 def test_run_writes_the_cli_files(py_report, cli_report):
