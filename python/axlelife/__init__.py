@@ -133,8 +133,9 @@ def _fmt(x: Optional[float], digits: int = 3) -> str:
     return "–" if x is None else f"{x:.{digits}e}"
 
 
-class Report:
-    """A route report (``axlelife run``): ``report.json`` as ``.json`` and its tables."""
+class _Result:
+    """What every result holds: the native object and its JSON (the CLI's file or the JSON
+    the command prints), parsed once."""
 
     def __init__(self, native: Any) -> None:
         self._native = native
@@ -142,14 +143,20 @@ class Report:
 
     @property
     def json(self) -> dict[str, Any]:
-        """``report.json`` as a dict (the text is :meth:`json_text`)."""
+        """The result's JSON as a dict: the file the CLI writes (``report.json``, ``plan.json``,
+        ``summary.json``, ``uncertainty.json``) or what ``--format json`` prints (``check``,
+        ``diff``, ``wheel``); the text is :meth:`json_text`."""
         if self._json is None:
             self._json = _json.loads(self._native.json_text())
         return self._json
 
     def json_text(self) -> str:
-        """``report.json`` exactly as the CLI writes it."""
+        """The JSON exactly as the CLI writes or prints it."""
         return self._native.json_text()
+
+
+class Report(_Result):
+    """A route report (``axlelife run``): ``report.json`` as ``.json`` and its tables."""
 
     @property
     def bearings(self) -> pl.DataFrame:
@@ -217,16 +224,8 @@ class Report:
         return f"<axlelife.Report {h['route']}: worst {h['worst_bearing']} L10 {_fmt(h['l10_km'])} km>"
 
 
-class Verdict:
+class Verdict(_Result):
     """Acceptance rules against a report (``axlelife check``)."""
-
-    def __init__(self, native: Any) -> None:
-        self._native = native
-
-    @property
-    def json(self) -> dict[str, Any]:
-        """What ``axlelife check --format json`` prints, as a dict."""
-        return _json.loads(self._native.json_text())
 
     @property
     def exit_code(self) -> int:
@@ -266,19 +265,8 @@ class Verdict:
         return f"<axlelife.Verdict {self.summary_line()}>"
 
 
-class Plan:
+class Plan(_Result):
     """A reprofiling-interval plan (``axlelife plan``)."""
-
-    def __init__(self, native: Any) -> None:
-        self._native = native
-
-    @property
-    def json(self) -> dict[str, Any]:
-        """``plan.json`` as a dict."""
-        return _json.loads(self._native.json_text())
-
-    def json_text(self) -> str:
-        return self._native.json_text()
 
     @property
     def intervals(self) -> pl.DataFrame:
@@ -316,16 +304,8 @@ class Plan:
         return f"<axlelife.Plan recommended {self.recommended_interval_km} km>"
 
 
-class Diff:
+class Diff(_Result):
     """Two reports compared per bearing and row (``axlelife diff``)."""
-
-    def __init__(self, native: Any) -> None:
-        self._native = native
-
-    @property
-    def json(self) -> dict[str, Any]:
-        """What ``axlelife diff --format json`` prints, as a dict."""
-        return _json.loads(self._native.json_text())
 
     @property
     def exit_code(self) -> int:
@@ -345,19 +325,8 @@ class Diff:
         return f"<pre>{_html.escape(self.text())}</pre>"
 
 
-class Simulation:
+class Simulation(_Result):
     """One simulated case (``axlelife simulate``): summary and histories."""
-
-    def __init__(self, native: Any) -> None:
-        self._native = native
-
-    @property
-    def json(self) -> dict[str, Any]:
-        """``summary.json`` as a dict."""
-        return _json.loads(self._native.json_text())
-
-    def json_text(self) -> str:
-        return self._native.json_text()
 
     @property
     def histories(self) -> pl.DataFrame:
@@ -381,16 +350,8 @@ class Simulation:
         return f"<div><h3>Simulation</h3><p>{_html.escape(self.line)}</p>{_svg_lines(self.histories)}</div>"
 
 
-class WheelSpectrum:
+class WheelSpectrum(_Result):
     """The order spectrum of measured wheels (``axlelife wheel``)."""
-
-    def __init__(self, native: Any) -> None:
-        self._native = native
-
-    @property
-    def json(self) -> dict[str, Any]:
-        """What ``axlelife wheel --json`` prints, as a dict."""
-        return _json.loads(self._native.json_text())
 
     @property
     def orders(self) -> pl.DataFrame:
@@ -429,19 +390,8 @@ _ORDER_SCHEMA = {
 }
 
 
-class Uncertainty:
+class Uncertainty(_Result):
     """An uncertainty study (``axlelife uncertainty``)."""
-
-    def __init__(self, native: Any) -> None:
-        self._native = native
-
-    @property
-    def json(self) -> dict[str, Any]:
-        """``uncertainty.json`` as a dict."""
-        return _json.loads(self._native.json_text())
-
-    def json_text(self) -> str:
-        return self._native.json_text()
 
     def markdown(self) -> str:
         return self._native.markdown()
