@@ -579,7 +579,9 @@ def check(
 ) -> Verdict:
     """Acceptance rules against a report, as ``axlelife check --rules RULES REPORT``.
 
-    ``report``/``baseline``: a :class:`Report` or a ``report.json`` path. With
+    ``report``/``baseline``: a :class:`Report` or a ``report.json`` path; ``report`` may also
+    be an uncertainty study's ``uncertainty.json`` path, whose samples' reports the rules are
+    judged over (``quantile:``, ``min_pass_probability:``; no baseline). With
     ``raise_on_fail``, a failed error-severity rule raises :class:`RuleFailed` (the CLI's
     exit 1); otherwise see ``Verdict.passed``.
     """

@@ -242,6 +242,18 @@ pub fn check(
 ) -> PyResult<Verdict> {
     let outcome = (|| {
         let set = axlelife::rules::load(&rules)?;
+        if let ReportArg::Path(p) = &report {
+            if cli::check::is_study(p) {
+                if baseline.is_some() {
+                    return Err(axlelife::InputError::new(
+                        "a study has no baseline: `baseline` compares one report with another",
+                    )
+                    .field("baseline")
+                    .into());
+                }
+                return cli::check::study_outcome(&set, p);
+            }
+        }
         let (report, path) = report.get()?;
         let base = match &baseline {
             Some(b) => {

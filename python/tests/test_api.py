@@ -205,6 +205,13 @@ def test_uncertainty_matches_cli(session_dir, small_route, cli, tmp_path):
     same_folder(tmp_path / "py", tmp_path / "cli", "uncertainty.json")
     assert u.json["samples"] == 3
     assert "Uncertainty study" in u._repr_html_()
+    # check of the study: the same verdicts as the CLI's check of the same file.
+    study = tmp_path / "py" / "uncertainty.json"
+    v = axlelife.check(study, "multiple-unit-guideline")
+    c = cli("check", "--rules", "multiple-unit-guideline", study, "--json")
+    assert v.exit_code == c.returncode
+    assert v.json["checks"] == json.loads(c.stdout)["checks"]
+    assert "samples" in v.json["checks"][0]["metric"]
 
 
 def test_simulate_matches_cli(cli, tmp_path):

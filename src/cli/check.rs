@@ -60,7 +60,7 @@ pub fn run(a: CheckArgs) -> crate::Result<u8> {
 
 /// Whether `path` holds an uncertainty study (its `kind`), read cheaply; anything else is
 /// read as a report, with the report's own errors.
-fn is_study(path: &Path) -> bool {
+pub fn is_study(path: &Path) -> bool {
     #[derive(serde::Deserialize)]
     struct KindOnly {
         kind: Option<String>,
@@ -80,9 +80,15 @@ fn check_study(a: &CheckArgs, set: &RuleSet) -> crate::Result<u8> {
         .field("--baseline")
         .into());
     }
-    let (_, reports) = crate::uncertainty::read_study(&a.report)?;
-    let outcome = crate::uncertainty::verdicts::evaluate(set, &reports)?;
+    let outcome = study_outcome(set, &a.report)?;
     print_outcome(&outcome, a.output.get().into(), a.junit.as_deref())
+}
+
+/// The rules judged over the samples of the study whose uncertainty.json is at `path` (the
+/// Python package's `check` calls it too).
+pub fn study_outcome(set: &RuleSet, path: &Path) -> crate::Result<rules::Outcome> {
+    let (_, reports) = crate::uncertainty::read_study(path)?;
+    crate::uncertainty::verdicts::evaluate(set, &reports)
 }
 
 /// Evaluate, write the JUnit file if asked, print the table; returns the exit code. `run

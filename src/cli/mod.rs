@@ -2,7 +2,7 @@
 //! the library modules; each command here only parses, calls and prints.
 
 mod bearing;
-mod check;
+pub mod check;
 mod components;
 mod conditions;
 mod diff;
