@@ -87,14 +87,6 @@ pub fn plan_study(
     if !a.uncertainty {
         return Ok(None);
     }
-    if a.samples == 0 || a.samples > crate::uncertainty::MAX_SAMPLES {
-        return Err(
-            InputError::new(format!("must be 1–{}", crate::uncertainty::MAX_SAMPLES))
-                .field("--samples")
-                .value(a.samples)
-                .into(),
-        );
-    }
     let spec = inputs.route.value.uncertainty.clone().ok_or_else(|| {
         crate::config::field_error(
             &inputs.route,
@@ -104,14 +96,11 @@ pub fn plan_study(
              distributions)",
         )
     })?;
+    let method = crate::uncertainty::Method::Lhs;
+    super::uncertainty::check_samples(a.samples, method, spec.inputs.len())?;
     route::uncertain::check(inputs)?;
     let seed = a.seed.unwrap_or(inputs.route.value.seed);
-    let values = crate::uncertainty::design(
-        crate::uncertainty::Method::Lhs,
-        &spec.inputs,
-        a.samples,
-        seed,
-    );
+    let values = crate::uncertainty::design(method, &spec.inputs, a.samples, seed);
     let sweeps = route::uncertain::samples(inputs, &spec.inputs, &values)?
         .into_iter()
         .map(|s| sweep::expand_sweep(&s, intervals).map(|sw| (s, sw)))

@@ -58,7 +58,11 @@ fn parse_method(method: &str) -> crate::Result<uncertainty::Method> {
 }
 
 /// `--samples` checked against the runs `method` makes for `inputs` inputs.
-fn check_samples(samples: usize, method: uncertainty::Method, inputs: usize) -> crate::Result<()> {
+pub(crate) fn check_samples(
+    samples: usize,
+    method: uncertainty::Method,
+    inputs: usize,
+) -> crate::Result<()> {
     let runs = method.runs(samples, inputs);
     if samples == 0 || runs > uncertainty::MAX_SAMPLES {
         let msg = match method {

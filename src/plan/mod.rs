@@ -240,6 +240,15 @@ fn utilisation(c: crate::rules::Comparator, value: f64, limit: f64) -> Option<f6
 }
 
 /// Summarise one rule's checks (all scopes) into its worst verdict and smallest margin.
+/// The ids of the rules whose verdict is `v`, in rule order.
+fn rule_ids(results: &[RuleResult], v: Verdict) -> Vec<String> {
+    results
+        .iter()
+        .filter(|r| r.verdict == v)
+        .map(|r| r.rule_id.clone())
+        .collect()
+}
+
 fn rule_results(rules: &RuleSet, outcome: &Outcome) -> Vec<RuleResult> {
     rules
         .rules
@@ -309,15 +318,8 @@ pub fn interval_result(
         .expect("non-empty");
     let annual = report.route.annual_km;
     let rules_res = rule_results(rules, outcome);
-    let names = |v: Verdict| -> Vec<String> {
-        rules_res
-            .iter()
-            .filter(|r| r.verdict == v)
-            .map(|r| r.rule_id.clone())
-            .collect()
-    };
-    let failed_rules = names(Verdict::Fail);
-    let warning_rules = names(Verdict::Warn);
+    let failed_rules = rule_ids(&rules_res, Verdict::Fail);
+    let warning_rules = rule_ids(&rules_res, Verdict::Warn);
     Ok(IntervalResult {
         interval_km: report.route.reprofiling_interval_km,
         passes: failed_rules.is_empty(),

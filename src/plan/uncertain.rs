@@ -164,21 +164,13 @@ fn study_interval(
     route: &str,
 ) -> crate::Result<StudyInterval> {
     let outcome = verdicts::evaluate_values(rules, values, route)?;
-    let ids = |v: Verdict| {
-        let mut ids: Vec<String> = Vec::new();
-        for c in outcome.checks.iter().filter(|c| c.verdict == v) {
-            if !ids.contains(&c.rule_id) {
-                ids.push(c.rule_id.clone());
-            }
-        }
-        ids
-    };
-    let failed_rules = ids(Verdict::Fail);
+    let results = super::rule_results(rules, &outcome);
+    let failed_rules = super::rule_ids(&results, Verdict::Fail);
     Ok(StudyInterval {
         interval_km,
         passes: failed_rules.is_empty(),
         failed_rules,
-        warning_rules: ids(Verdict::Warn),
+        warning_rules: super::rule_ids(&results, Verdict::Warn),
         rules: verdicts::pass_probabilities(rules, values)?,
     })
 }
