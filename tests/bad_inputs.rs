@@ -832,8 +832,8 @@ fn route_cases() -> Vec<Case> {
             "route: huge time step",
             f,
             &r.replace(
-                "  seeds_per_condition: 1",
-                "  seeds_per_condition: 1\n  time_step_s: 0.5",
+                "  seeds_per_condition: 2",
+                "  seeds_per_condition: 2\n  time_step_s: 0.5",
             ),
             ROUTE,
             &[

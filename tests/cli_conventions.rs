@@ -83,7 +83,7 @@ fn dry_run_prints_readable_numbers() {
     std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
     let r = axlelife(&["run", "profiles/routes/reference-hsr.yaml", "--dry-run"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.stdout.contains("108 conditions"));
+    assert!(r.stdout.contains("216 conditions"));
     // Each line starts with the condition id, 16 hex digits, which may read as a float
     // ("5554818744862e85"): only the numbers after it are checked.
     let numbers = r.stdout.lines().flat_map(|l| {
@@ -161,12 +161,12 @@ fn json_and_format_json_print_the_same_and_markdown_is_tables() {
 fn run_dry_run_in_every_format() {
     std::env::set_current_dir(env!("CARGO_MANIFEST_DIR")).unwrap();
     let j = axlelife(&["run", "reference-hsr", "--dry-run", "--format", "json"]).json();
-    assert_eq!(j["conditions"], 108);
+    assert_eq!(j["conditions"], 216);
     let c = &j["list"][0];
     assert_eq!(c["seed_text"].as_str().unwrap(), c["seed"].to_string());
     let m = axlelife(&["run", "reference-hsr", "--dry-run", "--format", "markdown"]);
     assert_eq!(m.code, 0);
-    assert!(m.stdout.contains("| conditions | 108 |"), "{}", m.stdout);
+    assert!(m.stdout.contains("| conditions | 216 |"), "{}", m.stdout);
     let p = axlelife(&[
         "plan",
         "reference-hsr",
@@ -176,7 +176,7 @@ fn run_dry_run_in_every_format() {
         "--json",
     ])
     .json();
-    assert_eq!(p["distinct_conditions"], 108);
+    assert_eq!(p["distinct_conditions"], 216);
     assert_eq!(p["intervals"].as_array().unwrap().len(), 11);
 }
 

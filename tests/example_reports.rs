@@ -67,7 +67,7 @@ fn committed_examples_give_the_verdicts_reports_readme_states() {
         r.stdout
     );
     let report = read("reports/reference-hsr/report.json");
-    assert_eq!(report["worst_bearing"], "axlebox2_right");
+    assert_eq!(report["worst_bearing"], "axlebox4_right");
     // The plan's recommendation.
     let plan = read("reports/reference-hsr-plan/plan.json");
     // Made with the example costs: every error rule passes at every interval, and the cheapest

@@ -1,4 +1,4 @@
-//! The acceptance check of `axlelife plan` on the full reference route (108 conditions, about
+//! The acceptance check of `axlelife plan` on the full reference route (216 conditions, about
 //! 4 minutes on 2 cores in release). Not part of the default suite because of its cost; run it
 //! with `cargo test --release --test reference_plan -- --ignored`.
 

@@ -97,7 +97,7 @@ fn reference_route_expands_without_simulating() {
     let dir = tempfile::tempdir().unwrap();
     let r = axlelife_in(dir.path(), &["run", "reference-hsr", "--dry-run"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.stdout.contains("108 conditions"), "{}", r.stdout);
+    assert!(r.stdout.contains("216 conditions"), "{}", r.stdout);
 }
 
 #[test]

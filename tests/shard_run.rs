@@ -592,7 +592,7 @@ fn conditions_file_format_sweep_and_wrong_kinds() {
 }
 
 #[test]
-fn reference_route_enumerates_108_conditions_without_simulating() {
+fn reference_route_enumerates_216_conditions_without_simulating() {
     let d = tempfile::tempdir().unwrap();
     let route = Path::new(env!("CARGO_MANIFEST_DIR")).join("profiles/routes/reference-hsr.yaml");
     let r = run_in(
@@ -600,7 +600,7 @@ fn reference_route_enumerates_108_conditions_without_simulating() {
         &["conditions", route.to_str().unwrap(), "--out", "plan.json"],
     );
     assert_eq!(r.code, 0, "{}", r.stderr);
-    assert!(r.stdout.contains("108 distinct conditions"), "{}", r.stdout);
+    assert!(r.stdout.contains("216 distinct conditions"), "{}", r.stdout);
     assert!(r.stdout.contains("3 shards 1.000"), "{}", r.stdout);
 }
 

@@ -32,11 +32,16 @@ wheels:
     - {order: 20, phase_deg: 0, km: [0, 50000, 100000, 150000, 200000], amplitude_mm: [0.003, 0.010, 0.030, 0.060, 0.080]}
     - {order: 24, phase_deg: 40, km: [0, 50000, 100000, 150000, 200000], amplitude_mm: [0.0015, 0.005, 0.015, 0.030, 0.040]}
 simulation:
-  # 1 s of evaluated window after 0.4 s of settling, observers at 4 kHz (every ~6th step).
-  window_s: 1.0
-  settle_s: 0.4
+  # Two irregularity samples per condition, each 0.5 s evaluated after 0.1 s of settling,
+  # observers at 4 kHz (every ~6th step). The start transient is over within 0.05 s: in
+  # 0.05 s blocks from the start, the bearings' damage matches the later blocks to ±1 % on
+  # straight and curved track (docs/references.md §32). The two seeds' interval of each
+  # bearing's L10 is ±0.06–0.16 %; against one 1 s window after 0.4 s, the lives differ by
+  # +0.2 to +1.3 %.
+  window_s: 0.5
+  settle_s: 0.1
   output_rate_hz: 4000
-  seeds_per_condition: 1
+  seeds_per_condition: 2
 segments:
   - name: city-exit
     length_km: 25

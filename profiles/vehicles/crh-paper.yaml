@@ -63,9 +63,12 @@ secondary_suspension:
     lateral: 15000           # Table 1
     vertical: 10000          # Table 1
     longitudinal: 0          # DEFAULT: none given
-  # DEFAULT: one yaw damper per bogie side; 250 kN·s/m is a typical high-speed value
-  # (not in the paper).
-  yaw_damper_n_s_per_m: 250000
+  # DEFAULT, calibrated for running stability (docs/references.md §31): one yaw damper per
+  # bogie side, 750 kN·s/m, the smallest of 250/500/750/1000 kN·s/m with which this car runs
+  # without hunting at 385 km/h (1.1 × the 350 km/h line speed) in 7 s on the TB/T 3352 track.
+  # At 250 kN·s/m it hunts from 350 km/h on: a 3.5 Hz bogie limit cycle with 12 kN RMS of
+  # track-shift force. The paper gives no yaw damper.
+  yaw_damper_n_s_per_m: 750000
   # DEFAULT: CRH-type anti-roll bar, 2.5 MN·m/rad per bogie (not in the paper).
   anti_roll_bar_n_m_per_rad: 2500000
 geometry:

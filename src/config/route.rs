@@ -330,8 +330,9 @@ fn default_settle() -> f64 {
 fn default_rate() -> f64 {
     4000.0
 }
+/// Two: the fewest that give a seed-to-seed interval of the lives (docs/references.md §32).
 fn default_seeds() -> u32 {
-    1
+    2
 }
 
 impl Default for SimulationSpec {

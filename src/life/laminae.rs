@@ -347,6 +347,28 @@ impl RacewayAccumulator {
         }
     }
 
+    /// The accumulator of both `self`'s and `other`'s samples (the same bearing and laminae):
+    /// the weights and sums added, the peaks the larger of the two. Equal to one accumulator
+    /// fed every sample up to the order of the additions.
+    pub fn merged(&self, other: &Self) -> Self {
+        debug_assert_eq!(
+            (self.rows, self.z, self.laminae),
+            (other.rows, other.z, other.laminae)
+        );
+        let add = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x + y).collect();
+        let max = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x.max(*y)).collect();
+        RacewayAccumulator {
+            rows: self.rows,
+            z: self.z,
+            laminae: self.laminae,
+            weight: self.weight + other.weight,
+            inner: add(&self.inner, &other.inner),
+            outer: add(&self.outer, &other.outer),
+            peak_inner: max(&self.peak_inner, &other.peak_inner),
+            peak_outer: max(&self.peak_outer, &other.peak_outer),
+        }
+    }
+
     /// Per row, the largest stress-riser-weighted lamina load max_k f_k q_k met on the inner
     /// and on the outer raceway, N: the loads behind the rows' peak contact pressures.
     pub fn peak_lamina_loads(&self, m: &LaminaModel) -> Vec<[f64; 2]> {
@@ -466,6 +488,50 @@ mod tests {
         let life = acc.life(&m, &r);
         let row = ((5000.0 / r.q_ci_n).powf(4.5) + (5000.0 / r.q_ce_n).powf(4.5)).powf(-8.0 / 9.0);
         assert!((life.row_mrev[0] / row - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn merged_halves_are_the_whole_window() {
+        // Samples of varied loads and tilts split between two accumulators and merged, against
+        // one accumulator fed them all: the sums agree to rounding (1e-13 relative), the peaks
+        // and the lives exactly or to rounding.
+        let g = geometry(RollerProfileSpec::default());
+        let m = LaminaModel::new(&g);
+        let r = RacewayRatings::from_rating(934.7e3, &g, 0.83);
+        let (mut whole, mut halves) = (
+            RacewayAccumulator::new(2, g.z, m.n()),
+            [0, 1].map(|_| RacewayAccumulator::new(2, g.z, m.n())),
+        );
+        for i in 0..40 {
+            let q: Vec<f64> = (0..g.z)
+                .map(|j| 200.0 * ((i * 7 + j * 3) % 50) as f64)
+                .collect();
+            let psi: Vec<f64> = (0..g.z)
+                .map(|j| 1e-4 * ((i + j) % 5) as f64 - 2e-4)
+                .collect();
+            let s = RowSample {
+                inner: &q,
+                inner_slope: &psi,
+                outer: &q,
+                outer_slope: &psi,
+            };
+            whole.add(&m, 0.5 + 0.01 * i as f64, &[s, s]);
+            halves[i / 20].add(&m, 0.5 + 0.01 * i as f64, &[s, s]);
+        }
+        let merged = halves[0].merged(&halves[1]);
+        let close = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 1e-13 * x.abs().max(y.abs()))
+        };
+        assert!(close(&merged.inner, &whole.inner) && close(&merged.outer, &whole.outer));
+        assert_eq!(
+            (&merged.peak_inner, &merged.peak_outer),
+            (&whole.peak_inner, &whole.peak_outer)
+        );
+        assert!((merged.weight / whole.weight - 1.0).abs() < 1e-14);
+        let (lm, lw) = (merged.life(&m, &r), whole.life(&m, &r));
+        assert!((lm.l10_mrev / lw.l10_mrev - 1.0).abs() < 1e-12);
     }
 
     #[test]

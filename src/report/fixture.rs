@@ -97,6 +97,7 @@ fn bearing(k: usize) -> BearingReport {
         convergence: Convergence {
             half_window_spread_pct: 3.0,
             seed_spread_pct: 0.0,
+            l10_seed_interval: None,
         },
     }
 }

@@ -334,6 +334,10 @@ pub struct ConvergenceSummary {
     /// Absent with one seed per condition.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_seed_spread_pct: Option<f64>,
+    /// The widest seed-to-seed interval of a bearing's damage, its half-width over the damage,
+    /// % (`bearings[].convergence.l10_seed_interval`); absent with one seed per condition.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_seed_interval_pct: Option<f64>,
     pub text: String,
 }
 
@@ -651,6 +655,31 @@ pub struct Convergence {
     /// (max − min)/mean of the damage between seeds of the same condition, averaged with the
     /// conditions' shares of the route damage, % (0 with one seed).
     pub seed_spread_pct: f64,
+    /// The L10's confidence interval from the seed-to-seed variance of every condition's damage;
+    /// absent with one seed per condition.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l10_seed_interval: Option<SeedInterval>,
+}
+
+/// A bearing's L10 between irregularity samples: the route damage D = Σ f_c d_c with each
+/// condition's damage the mean of its seeds, Var(D) = Σ f_c² s_c² over the seeds' sample
+/// variances s_c², and Student's t at the Welch–Satterthwaite degrees of freedom
+/// (docs/references.md §32). It covers the sampling of the track irregularity only, not the
+/// model's or the inputs' uncertainty.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SeedInterval {
+    /// Two-sided confidence, %.
+    pub confidence_pct: f64,
+    /// L10 at the upper bound of the damage, km.
+    pub l10_low_km: f64,
+    /// L10 at the lower bound of the damage, km; absent when that bound reaches zero.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l10_high_km: Option<f64>,
+    /// Half-width of the damage's interval over the damage, %.
+    pub half_width_pct: f64,
+    /// Welch–Satterthwaite degrees of freedom of Var(D).
+    pub degrees_of_freedom: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]

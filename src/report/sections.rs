@@ -43,6 +43,7 @@ pub fn bearing_table(r: &Report) -> Table {
         "peak stress MPa",
         "S0",
         "half-window spread %",
+        "L10 95 % seed interval km",
         "damage with a wheel off the rail %",
     ]);
     for b in &r.bearings {
@@ -66,6 +67,15 @@ pub fn bearing_table(r: &Report) -> Table {
                 b.convergence.half_window_spread_pct,
                 2,
             )),
+            cell(
+                b.convergence
+                    .l10_seed_interval
+                    .as_ref()
+                    .map_or("–".into(), |i| match i.l10_high_km {
+                        Some(h) => format!("{} – {}", km(i.l10_low_km), km(h)),
+                        None => format!("above {}", km(i.l10_low_km)),
+                    }),
+            ),
             cell(
                 b.contact_loss_damage_share_pct
                     .map_or("–".into(), |x| crate::render::number::fixed(x, 1)),

@@ -64,6 +64,80 @@ struct CondDamage {
     mean_p: f64,
 }
 
+/// Two-sided confidence of the seed-to-seed interval of L10, %.
+const SEED_CONFIDENCE_PCT: f64 = 95.0;
+
+/// The groups of two or more conditions that are equal up to the seed, as condition indices in
+/// order of their first member.
+fn seed_groups(conditions: &[super::condition::Condition]) -> Vec<Vec<usize>> {
+    let keys: Vec<String> = conditions
+        .iter()
+        .map(|c| {
+            let mut c = c.clone();
+            c.seed = 0;
+            c.canonical_json()
+        })
+        .collect();
+    let mut seen = vec![false; keys.len()];
+    let mut groups = Vec::new();
+    for i in 0..keys.len() {
+        if seen[i] {
+            continue;
+        }
+        let members: Vec<usize> = (i..keys.len()).filter(|&j| keys[j] == keys[i]).collect();
+        for &j in &members {
+            seen[j] = true;
+        }
+        if members.len() >= 2 {
+            groups.push(members);
+        }
+    }
+    groups
+}
+
+/// The interval of L10 = 1/D for a route damage `total` = D = Σ f d over `groups` of
+/// (mileage fraction f, damage per km d) that differ only in their seed: each group's Σ f d has
+/// the variance Σ f² s² with s² its members' sample variance, Var(D) is their sum, and the
+/// half-width is Student's t at `confidence_pct` with the Welch–Satterthwaite degrees of freedom
+/// ν = Var(D)² / Σ (Σ f² s²)² / (k − 1). None without a group.
+fn damage_interval(
+    groups: impl Iterator<Item = Vec<(f64, f64)>>,
+    total: f64,
+    confidence_pct: f64,
+) -> Option<SeedInterval> {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    let (mut var, mut dof_den, mut dof_pooled, mut any) = (0.0, 0.0, 0.0, false);
+    for g in groups {
+        let k = g.len() as f64;
+        let mean = g.iter().map(|p| p.1).sum::<f64>() / k;
+        let s2 = g.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / (k - 1.0);
+        let a = g.iter().map(|p| p.0 * p.0).sum::<f64>() * s2;
+        var += a;
+        dof_den += a * a / (k - 1.0);
+        dof_pooled += k - 1.0;
+        any = true;
+    }
+    if !any {
+        return None;
+    }
+    // All seeds equal (e.g. a smooth track): no spread, the pooled count stands for ν.
+    let dof = if dof_den > 0.0 {
+        var * var / dof_den
+    } else {
+        dof_pooled
+    };
+    let p = 0.5 + confidence_pct / 200.0;
+    let t = StudentsT::new(0.0, 1.0, dof).ok()?.inverse_cdf(p);
+    let h = t * var.sqrt();
+    Some(SeedInterval {
+        confidence_pct,
+        l10_low_km: 1.0 / (total + h),
+        l10_high_km: (total > h).then(|| 1.0 / (total - h)),
+        half_width_pct: 100.0 * h / total,
+        degrees_of_freedom: dof,
+    })
+}
+
 fn nice_step(max: f64, n: f64) -> f64 {
     let raw = (max / n).max(1.0);
     let mag = 10f64.powf(raw.log10().floor());
@@ -301,9 +375,8 @@ struct RouteDamage<'a> {
     positions: Vec<i64>,
     /// Damage per km of every condition and bearing.
     dmg: Vec<Vec<CondDamage>>,
-    /// Per condition, its canonical form with the seed zeroed: conditions equal up to the seed
-    /// share a key.
-    group_key: Vec<String>,
+    /// The groups of two or more conditions equal up to the seed (condition indices).
+    seed_groups: Vec<Vec<usize>>,
 }
 
 /// Build the report. `wall_time_s` and `stats` go to the `timing` block only.
@@ -393,15 +466,7 @@ impl<'a> RouteDamage<'a> {
             Some((l, oil)) => Some(condition_a_iso(results, &dmg, &g, l, &oil, cu)?),
             None => None,
         };
-        let group_key = exp
-            .conditions
-            .iter()
-            .map(|c| {
-                let mut c = c.clone();
-                c.seed = 0;
-                c.canonical_json()
-            })
-            .collect();
+        let seed_groups = seed_groups(&exp.conditions);
         Ok(RouteDamage {
             route: r,
             exp,
@@ -422,7 +487,7 @@ impl<'a> RouteDamage<'a> {
             laminae,
             oil_a_iso,
             dmg,
-            group_key,
+            seed_groups,
         })
     }
 
@@ -534,6 +599,7 @@ impl<'a> RouteDamage<'a> {
             convergence: Convergence {
                 half_window_spread_pct: 100.0 * self.half_window_spread(bi) / total,
                 seed_spread_pct: 100.0 * self.seed_spread(bi) / total,
+                l10_seed_interval: self.seed_interval(bi, total),
             },
         })
     }
@@ -614,21 +680,9 @@ impl<'a> RouteDamage<'a> {
     /// Damage-weighted spread between the seeds of each group of conditions equal up to the
     /// seed.
     fn seed_spread(&self, bi: usize) -> f64 {
-        let (dmg, fractions, key) = (&self.dmg, &self.fractions, &self.group_key);
-        let n = self.exp.conditions.len();
+        let (dmg, fractions) = (&self.dmg, &self.fractions);
         let mut seed_spread = 0.0;
-        let mut seen = vec![false; n];
-        for i in 0..n {
-            if seen[i] {
-                continue;
-            }
-            let members: Vec<usize> = (i..n).filter(|&j| key[j] == key[i]).collect();
-            for &j in &members {
-                seen[j] = true;
-            }
-            if members.len() < 2 {
-                continue;
-            }
+        for members in &self.seed_groups {
             let ds: Vec<f64> = members.iter().map(|&j| dmg[j][bi].d).collect();
             let fsum: f64 = members.iter().map(|&j| fractions[j]).sum();
             let mean = ds.iter().sum::<f64>() / ds.len() as f64;
@@ -638,6 +692,18 @@ impl<'a> RouteDamage<'a> {
             seed_spread += fsum * mean * spread;
         }
         seed_spread
+    }
+
+    /// The 95 % seed-to-seed interval of bearing `bi`'s L10 around the route damage `total`
+    /// ([`SeedInterval`]); None without a condition run at two or more seeds.
+    fn seed_interval(&self, bi: usize, total: f64) -> Option<SeedInterval> {
+        let groups = self.seed_groups.iter().map(|members| {
+            members
+                .iter()
+                .map(|&j| (self.fractions[j], self.dmg[j][bi].d))
+                .collect()
+        });
+        damage_interval(groups, total, SEED_CONFIDENCE_PCT)
     }
 
     /// The bearing's a_ISO: 1 without lubrication; with κ given, at the route's P_eq; with the
@@ -1029,5 +1095,67 @@ mod tail_tests {
         // The crown concentrates the load: a lower bound than the even line load's, still far
         // above the largest simulated roller load of the reference route (about 20 kN).
         assert!(q < straight && q > 60e3, "{q} vs {straight}");
+    }
+}
+
+#[cfg(test)]
+mod seed_interval_tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    #[test]
+    fn interval_of_two_groups_is_the_hand_value() {
+        // Group A: d = 1 and 3 at f = 0.25 each (s² = 2, Σf² s² = 0.25); group B: d = 2 and 2
+        // (s² = 0). D = 2, Var(D) = 0.25, ν = 0.25² / (0.25² / 1) = 1, t(0.975; 1) = 12.7062.
+        let groups = vec![
+            vec![(0.25, 1.0), (0.25, 3.0)],
+            vec![(0.25, 2.0), (0.25, 2.0)],
+        ];
+        let i = damage_interval(groups.into_iter(), 2.0, 95.0).unwrap();
+        assert!((i.degrees_of_freedom - 1.0).abs() < 1e-12);
+        let h = 12.706_204_736_174_7 * 0.5;
+        assert!((i.l10_low_km - 1.0 / (2.0 + h)).abs() < 1e-9, "{i:?}");
+        assert_eq!(i.l10_high_km, None);
+        assert!((i.half_width_pct - 100.0 * h / 2.0).abs() < 1e-7);
+        // Equal seeds everywhere: no spread, ν the pooled count.
+        let flat = vec![vec![(0.5, 2.0), (0.5, 2.0)]; 3];
+        let i = damage_interval(flat.into_iter(), 2.0, 95.0).unwrap();
+        assert_eq!((i.half_width_pct, i.degrees_of_freedom), (0.0, 3.0));
+        assert_eq!(i.l10_high_km, Some(0.5));
+        assert!(damage_interval(std::iter::empty(), 1.0, 95.0).is_none());
+    }
+
+    /// Coverage against the definition: 40 conditions of 2 seeds whose damages are normal
+    /// about known means with standard deviations spread over a factor of 10 (as conditions
+    /// with and without contact loss differ). The interval must hold the true D in about 95 %
+    /// of 4000 seeded trials (binomial standard error 0.34 %). Welch–Satterthwaite's ν from
+    /// one degree of freedom per condition is low, so the interval errs wide: measured
+    /// 97.05 %. Accepted: 94–98.5 %; forgetting the 1/k of the members' variance would give
+    /// about 99.4 %, a t of the wrong tail about 90 %.
+    #[test]
+    fn interval_covers_the_true_damage_95_percent_of_the_time() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(34);
+        let mut normal = || {
+            let (u1, u2): (f64, f64) = (rng.random(), rng.random());
+            (-2.0 * (1.0 - u1).ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        };
+        let n = 40;
+        let f = 1.0 / (2 * n) as f64;
+        let mean = |c: usize| 1.0 + 0.05 * c as f64;
+        let sd = |c: usize| 0.02 * 10f64.powf(c as f64 / (n - 1) as f64);
+        let true_d: f64 = (0..n).map(|c| 2.0 * f * mean(c)).sum();
+        let trials = 4000;
+        let mut covered = 0;
+        for _ in 0..trials {
+            let groups: Vec<Vec<(f64, f64)>> = (0..n)
+                .map(|c| (0..2).map(|_| (f, mean(c) + sd(c) * normal())).collect())
+                .collect();
+            let total: f64 = groups.iter().flatten().map(|(f, d)| f * d).sum();
+            let i = damage_interval(groups.into_iter(), total, 95.0).unwrap();
+            let h = i.half_width_pct / 100.0 * total;
+            covered += usize::from((total - true_d).abs() <= h);
+        }
+        let coverage = covered as f64 / trials as f64;
+        assert!((0.94..=0.985).contains(&coverage), "coverage {coverage}");
     }
 }

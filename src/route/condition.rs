@@ -446,6 +446,10 @@ impl ConditionObserver {
     /// Close the rainflow counts and return the per-bearing and per-wheel results.
     pub fn finish(self) -> (Vec<BearingResult>, Vec<WheelResult>) {
         let mut results = self.results;
+        for res in &mut results {
+            // The whole window's sums from its halves: one lamina accumulation per sample.
+            res.raceway = res.raceway_halves[0].merged(&res.raceway_halves[1]);
+        }
         for (res, rfs) in results.iter_mut().zip(self.rainflow) {
             for (row, rf_row) in rfs.into_iter().enumerate() {
                 for rf in rf_row {
@@ -542,7 +546,6 @@ impl Observer for ConditionObserver {
             };
             let rows = [row(0), row(1)];
             let res = &mut self.results[k];
-            res.raceway.add(&self.laminae, w, &rows);
             res.raceway_halves[half].add(&self.laminae, w, &rows);
         }
     }

@@ -297,8 +297,17 @@ pub fn validity(r: &Report, inputs: &RouteInputs) -> Validity {
             .map(|b| b.convergence.seed_spread_pct)
             .fold(0.0, f64::max)
     });
+    let max_interval = r
+        .bearings
+        .iter()
+        .filter_map(|b| b.convergence.l10_seed_interval.as_ref())
+        .map(|i| i.half_width_pct)
+        .reduce(f64::max);
     let lim = CONVERGENCE_LIMIT_PCT;
-    let status = if max_half > lim || max_seed.is_some_and(|s| s > lim) {
+    let status = if max_half > lim
+        || max_seed.is_some_and(|s| s > lim)
+        || max_interval.is_some_and(|s| s > lim)
+    {
         "not_converged"
     } else if max_seed.is_none() {
         "seed_spread_not_estimated"
@@ -310,7 +319,10 @@ pub fn validity(r: &Report, inputs: &RouteInputs) -> Validity {
             "NOT CONVERGED: the damage of the two halves of the simulated windows differs by up to \
              {max_half:.1} % ({half_id}){}; the limit is {lim} %. Lengthen `simulation.window_s` \
              and add seeds before signing off on the life.",
-            max_seed.map_or(String::new(), |s| format!(", between seeds by up to {s:.1} %"))
+            max_seed.map_or(String::new(), |s| format!(
+                ", between seeds by up to {s:.1} %{}",
+                interval_text(max_interval)
+            ))
         ),
         "seed_spread_not_estimated" => format!(
             "Half-window spread up to {max_half:.1} % ({half_id}) is within {lim} %, but with one \
@@ -319,8 +331,9 @@ pub fn validity(r: &Report, inputs: &RouteInputs) -> Validity {
         ),
         _ => format!(
             "Converged within {lim} %: half-window spread up to {max_half:.1} % ({half_id}), seed \
-             spread up to {:.1} %.",
-            max_seed.unwrap_or(0.0)
+             spread up to {:.1} %{}.",
+            max_seed.unwrap_or(0.0),
+            interval_text(max_interval)
         ),
     };
     Validity {
@@ -333,7 +346,15 @@ pub fn validity(r: &Report, inputs: &RouteInputs) -> Validity {
             max_half_window_spread_pct: max_half,
             max_half_window_spread_bearing: half_id,
             max_seed_spread_pct: max_seed,
+            max_seed_interval_pct: max_interval,
             text,
         },
     }
+}
+
+/// ", the 95 % seed interval of a bearing's damage up to ±x %" when there is one.
+fn interval_text(max_interval: Option<f64>) -> String {
+    max_interval.map_or(String::new(), |h| {
+        format!(", the 95 % seed interval of a bearing's damage up to ±{h:.1} %")
+    })
 }

@@ -103,6 +103,9 @@ pub struct SmallRoute {
     pub polygon: Option<(Vec<f64>, Vec<f64>)>,
     pub window_s: f64,
     pub settle_s: f64,
+    /// `simulation.seeds_per_condition`: 1 by default here (the tool's default is 2), so that
+    /// a test's condition count is its polygon states × segments.
+    pub seeds: u32,
     /// name, length_km, speed_kmh, spectrum scale
     pub segments: Vec<(&'static str, f64, f64, f64)>,
     /// Rail roughness at this offset from the ISO 3095 limit, dB (absent: none).
@@ -121,6 +124,7 @@ impl Default for SmallRoute {
             polygon: Some((vec![0.0, 100_000.0], vec![0.005, 0.08])),
             window_s: 0.2,
             settle_s: 0.15,
+            seeds: 1,
             segments: vec![("line", 10.0, 250.0, 1.0)],
             roughness_db: None,
             curve: None,
@@ -154,8 +158,9 @@ impl SmallRoute {
             ));
         }
         s.push_str(&format!(
-            "simulation: {{window_s: {}, settle_s: {}, output_rate_hz: 4000}}\nsegments:\n",
-            self.window_s, self.settle_s
+            "simulation: {{window_s: {}, settle_s: {}, output_rate_hz: 4000, \
+             seeds_per_condition: {}}}\nsegments:\n",
+            self.window_s, self.settle_s, self.seeds
         ));
         for (n, l, v, k) in &self.segments {
             s.push_str(&format!(
