@@ -1,6 +1,6 @@
 //! `axlelife conditions ROUTE… --out plan.json`: enumerate every condition the routes
-//! (and an optional interval sweep) need, with id, seed and cost, for a sharded run
-//! (`run-conditions`, `merge`). Nothing is simulated.
+//! (and an optional interval sweep, or with `--uncertainty` each route's study) need, with id,
+//! seed and cost, for a sharded run (`run-conditions`, `merge`). Nothing is simulated.
 
 use crate::route::shard::{self, RouteToPlan};
 use crate::{route, Error};
@@ -19,9 +19,24 @@ pub struct ConditionsArgs {
     /// 50000..300000:25000) or a comma-separated list (as `axlelife plan`).
     #[arg(long)]
     pub intervals_km: Option<String>,
-    /// Acceptance rules (path or built-in name) that `merge` checks every report against.
+    /// Acceptance rules (path or built-in name) that `merge` checks every report against (with
+    /// `--uncertainty`: judged over each study's samples, as `axlelife uncertainty --rules`).
     #[arg(long)]
     pub rules: Option<String>,
+    /// Enumerate each route's uncertainty study instead (its `uncertainty:` block, the design
+    /// of `axlelife uncertainty` with `--samples`, `--method` and `--seed`): `merge` then writes
+    /// `OUT/<route name>-uncertainty/` as `uncertainty` does. Not with `--intervals-km`.
+    #[arg(long)]
+    pub uncertainty: bool,
+    /// With `--uncertainty`: the design's points (LHS) or base points (Sobol).
+    #[arg(long, default_value_t = 32, requires = "uncertainty")]
+    pub samples: usize,
+    /// With `--uncertainty`: `lhs` or `sobol`.
+    #[arg(long, default_value = "lhs", requires = "uncertainty")]
+    pub method: String,
+    /// With `--uncertainty`: the design's seed (default: each route's seed).
+    #[arg(long, requires = "uncertainty")]
+    pub seed: Option<u64>,
     /// Result on stdout as `--format text|json|markdown` (`--json` = json).
     #[command(flatten)]
     pub output: super::output_format::FormatArgs,
@@ -54,6 +69,26 @@ struct BalanceOut {
 /// Shard counts whose balance is printed.
 const BALANCE_AT: [usize; 3] = [3, 10, 32];
 
+/// With `--uncertainty`, every route's study design (checked as `uncertainty` checks it); none
+/// per route otherwise.
+fn studies(
+    a: &ConditionsArgs,
+    loaded: &[route::RouteInputs],
+) -> crate::Result<Vec<Option<super::uncertainty::Design>>> {
+    loaded
+        .iter()
+        .map(|inputs| {
+            a.uncertainty
+                .then(|| {
+                    super::uncertainty::design(a.samples, &a.method, a.seed, None, Some(1), || {
+                        Ok(inputs.clone())
+                    })
+                })
+                .transpose()
+        })
+        .collect()
+}
+
 pub fn run(a: ConditionsArgs) -> crate::Result<u8> {
     crate::report_io::check_output_file(&a.out, "--out")?;
     let mut inputs: Vec<&std::path::Path> = a
@@ -67,7 +102,15 @@ pub fn run(a: ConditionsArgs) -> crate::Result<u8> {
         Some(t) => Some(route::sweep::parse_intervals(t, "--intervals-km")?),
         None => None,
     };
-    if let Some(r) = &a.rules {
+    if a.uncertainty && intervals.is_some() {
+        return Err(crate::error::InputError::new(
+            "an uncertainty study has no interval sweep: give --uncertainty or --intervals-km \
+             (use `axlelife plan --uncertainty` for the sweep over the samples)",
+        )
+        .field("--intervals-km")
+        .into());
+    }
+    if let (Some(r), false) = (&a.rules, a.uncertainty) {
         crate::rules::load(r)?.refuse_study_rules("conditions", super::STUDY_REMEDY)?;
     }
     // Load every route first so that all bad inputs are reported before anything is written.
@@ -88,13 +131,23 @@ pub fn run(a: ConditionsArgs) -> crate::Result<u8> {
     }
     let cwd = std::env::current_dir().map_err(|e| Error::io(".", e))?;
     let cwd = std::fs::canonicalize(&cwd).unwrap_or(cwd);
+    let designs = studies(&a, &loaded)?;
     let to_plan: Vec<RouteToPlan> = a
         .routes
         .iter()
         .zip(&loaded)
-        .map(|(arg, inputs)| RouteToPlan {
+        .zip(&designs)
+        .map(|((arg, inputs), d)| RouteToPlan {
             arg: arg.clone(),
             inputs,
+            study: d.as_ref().map(|d| {
+                let plan = shard::PlannedStudy {
+                    samples: d.points,
+                    method: d.method.name().into(),
+                    seed: d.seed,
+                };
+                (plan, d.conditions())
+            }),
         })
         .collect();
     let file = shard::build(&to_plan, intervals.as_deref(), a.rules.clone(), &cwd)?;

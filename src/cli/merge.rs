@@ -5,7 +5,9 @@
 //! time, conditions simulated vs from the cache, simulated seconds, threads). When the conditions
 //! file covers an interval sweep (`conditions --intervals-km`) and rules are given (here or in
 //! the conditions file), it also writes each route's maintenance plan (`OUT/<route name>-plan/`)
-//! exactly as `axlelife plan` would, and the exit code is 1 when no interval passes.
+//! exactly as `axlelife plan` would, and the exit code is 1 when no interval passes. A route
+//! planned as a study (`conditions --uncertainty`) gets its study instead
+//! (`OUT/<route name>-uncertainty/`, as `axlelife uncertainty` writes it).
 
 use super::output_format::OutputFormat;
 use crate::route::cache::Cache;
@@ -90,7 +92,8 @@ impl Setup {
             (None, Some(r)) => Some(crate::rules::load(r)?),
             (None, None) => None,
         };
-        if let Some(r) = &rules {
+        let studies = plan.routes.iter().any(|r| r.uncertainty.is_some());
+        if let (Some(r), false) = (&rules, studies) {
             r.refuse_study_rules("merge", super::STUDY_REMEDY)?;
         }
         if junit.is_some() && rules.is_none() {
@@ -145,6 +148,12 @@ pub fn run(a: MergeArgs) -> crate::Result<u8> {
     let mut outcomes = Vec::new();
     let mut routes_json = Vec::new();
     for (r, inputs) in s.plan.routes.iter().zip(&current.inputs) {
+        if let Some(study) = &r.uncertainty {
+            let (study_code, study_json) = write_study(&s, r, study, inputs, &cache, start)?;
+            code = code.max(study_code);
+            routes_json.push(study_json);
+            continue;
+        }
         let merged = route::merge::merge_route(
             r,
             inputs,
@@ -252,6 +261,53 @@ fn write_route(
         code = code.max(plan_code);
     }
     Ok((code, route_json, Some(outcome)))
+}
+
+/// A route's uncertainty study (`conditions --uncertainty`): the design rebuilt from the route
+/// and the planned samples, method and seed, every sample's report aggregated from the store
+/// (complete: checked before), and `OUT/<route name>-uncertainty/` written as `uncertainty`
+/// writes it, judged over the samples with the rules; returns the exit code and a summary.
+fn write_study(
+    s: &Setup,
+    r: &PlannedRoute,
+    study: &route::shard::PlannedStudy,
+    inputs: &RouteInputs,
+    cache: &Cache,
+    start: Instant,
+) -> crate::Result<(u8, serde_json::Value)> {
+    let mut d = super::uncertainty::design(
+        study.samples,
+        &study.method,
+        Some(study.seed),
+        None,
+        Some(s.threads),
+        || Ok(inputs.clone()),
+    )?;
+    d.rules = s.rules.clone();
+    let quiet = super::progress::Reporter::new(super::progress::Mode::Quiet, "condition");
+    let (study_out, reports) =
+        d.simulate(Some(cache), &quiet, start, std::env::args().collect())?;
+    let dir = s.out.join(format!("{}-uncertainty", r.name));
+    crate::uncertainty::render::write_all(&study_out, &reports, d.design_km(), &dir)?;
+    s.say(&format!(
+        "{}: uncertainty study of {} samples ({} conditions) merged; wrote {}/uncertainty.json",
+        r.name,
+        reports.len(),
+        study_out.conditions,
+        dir.display()
+    ));
+    let code = study_out
+        .verdicts
+        .as_ref()
+        .map_or(super::EXIT_OK, |v| v.exit_code);
+    let json = serde_json::json!({
+        "route": r.name,
+        "samples": reports.len(),
+        "conditions": study_out.conditions,
+        "uncertainty": dir.join("uncertainty.json").display().to_string(),
+        "exit_code": code,
+    });
+    Ok((code, json))
 }
 
 /// An interval sweep (`conditions --intervals-km`): the maintenance plan as `plan` writes it,

@@ -164,6 +164,11 @@ pub fn design(
 }
 
 impl Design {
+    /// The distinct conditions of all samples, by id.
+    pub fn conditions(&self) -> &BTreeMap<String, route::condition::Condition> {
+        &self.conditions
+    }
+
     /// The route's design life, km (the study's tables are read against it).
     pub fn design_km(&self) -> f64 {
         self.base.route.value.service.design_km()

@@ -30,6 +30,7 @@ use super::condition::Condition;
 use super::RouteInputs;
 use crate::error::{Error, InputError};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// `kind` of a conditions file.
@@ -62,10 +63,25 @@ pub struct PlannedRoute {
     pub reprofiling_interval_km: f64,
     /// Intervals of a sweep (`--intervals-km`), or null.
     pub intervals_km: Option<Vec<f64>>,
-    /// Every condition the route (and its sweep) needs, sorted.
+    /// An uncertainty study of the route (`conditions --uncertainty`): the conditions are its
+    /// samples', and `merge` writes the study instead of the route's report.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<PlannedStudy>,
+    /// Every condition the route (and its sweep, or its study) needs, sorted.
     pub condition_ids: Vec<String>,
     /// Sum of the cost of those conditions, estimated CPU-s.
     pub cost_s: f64,
+}
+
+/// The design of a study, as `axlelife uncertainty` takes it: `merge` rebuilds the same
+/// samples from the route and these.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlannedStudy {
+    /// `--samples`: the points (LHS) or base points (Sobol) of the design.
+    pub samples: usize,
+    /// `lhs` or `sobol`.
+    pub method: String,
+    pub seed: u64,
 }
 
 /// One condition of a conditions file.
@@ -111,10 +127,12 @@ pub fn estimate_cost_s(c: &Condition) -> f64 {
     estimate_steps(c) as f64 / STEPS_PER_CPU_S
 }
 
-/// A route to plan: the argument as given and its loaded inputs.
+/// A route to plan: the argument as given, its loaded inputs and, for a study, its design and
+/// the distinct conditions of all its samples (which replace the route's own).
 pub struct RouteToPlan<'a> {
     pub arg: String,
     pub inputs: &'a RouteInputs,
+    pub study: Option<(PlannedStudy, &'a BTreeMap<String, Condition>)>,
 }
 
 /// Enumerate the conditions of `routes` (each at its own interval, plus every interval of
@@ -125,7 +143,7 @@ pub fn build(
     rules: Option<String>,
     cwd: &Path,
 ) -> Result<ConditionsFile, Error> {
-    use std::collections::{BTreeMap, BTreeSet};
+    use std::collections::BTreeSet;
     let mut all: BTreeMap<String, Condition> = BTreeMap::new();
     let mut planned = Vec::with_capacity(routes.len());
     let mut names = BTreeSet::new();
@@ -139,10 +157,20 @@ pub fn build(
             ))]));
         }
         let mut ids: BTreeSet<String> = BTreeSet::new();
-        let own = super::expand::expand(r.inputs)?;
-        for (c, id) in own.conditions.iter().zip(&own.ids) {
-            all.entry(id.clone()).or_insert_with(|| c.clone());
-            ids.insert(id.clone());
+        match &r.study {
+            Some((_, conditions)) => {
+                for (id, c) in conditions.iter() {
+                    all.entry(id.clone()).or_insert_with(|| c.clone());
+                    ids.insert(id.clone());
+                }
+            }
+            None => {
+                let own = super::expand::expand(r.inputs)?;
+                for (c, id) in own.conditions.iter().zip(&own.ids) {
+                    all.entry(id.clone()).or_insert_with(|| c.clone());
+                    ids.insert(id.clone());
+                }
+            }
         }
         if let Some(iv) = intervals_km {
             let sweep = super::sweep::expand_sweep(r.inputs, iv)?;
@@ -159,6 +187,7 @@ pub fn build(
             content_digest: Some(r.inputs.content_digest.clone()),
             reprofiling_interval_km: r.inputs.route.value.wheels.reprofiling_interval_km,
             intervals_km: intervals_km.map(<[f64]>::to_vec),
+            uncertainty: r.study.as_ref().map(|(p, _)| p.clone()),
             condition_ids: ids.into_iter().collect(),
             cost_s,
         });
