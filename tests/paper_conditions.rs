@@ -167,13 +167,11 @@ fn the_field_test_case_carries_the_19th_order_line_to_the_bearing() {
     // unequally (the rows' contact normals meet the axle at ±(e + R_c tan α) from the centre),
     // which loads the box axially and rolls it. The paper's test and model have 447.5 Hz as the
     // dominant lateral line. Here it is the strongest line above 100 Hz, 0.93–0.94 m/s², level
-    // with the random-response peak of the box's lateral mode on its node at 55–60 Hz. That
-    // peak measured 0.66 (yaw damper 250 kN·s/m), 0.97 (500), 0.94 (750, the shipped car) and
-    // 1.14 m/s² (250 with conicity 0.08): which of the two comes first is the track sample's
-    // draw, not a property of the model. So the check is the strongest line above 100 Hz and
-    // at least 0.8 of the strongest line overall. With only the bearing holding the box's tilts
-    // (no `axle_box.restraint`) it was 0.61 m/s², 11th behind the undamped 80–96 Hz rocking
-    // (1.9 m/s²); with flexible wheelsets 7.35 m/s², first.
+    // with the random-response peak of the box's lateral mode on its node at 55–60 Hz, whose
+    // height is the track sample's draw: 0.66–1.14 m/s² over four yaw-damping and conicity
+    // variants (docs/model-and-validation.md, "Field test"), 0.94 with the shipped car. So the
+    // check is the strongest line above 100 Hz and at least 0.8 of the strongest line overall,
+    // 0.8 being the smallest ratio of those variants (0.94 / 1.14 = 0.82).
     let lateral = &s["axlebox_lateral_acceleration_spectrum"]["lines"];
     let a447 = lateral
         .as_array()

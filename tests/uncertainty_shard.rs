@@ -127,46 +127,14 @@ fn a_study_refuses_an_interval_sweep_and_study_flags_need_uncertainty() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     write_file(dir, "route.yaml", &route());
-    let r = axlelife_in(
-        dir,
-        &[
-            "conditions",
-            "route.yaml",
-            "--uncertainty",
-            "--intervals-km",
-            "50000,100000",
-            "--out",
-            "c.json",
-        ],
-    );
-    assert_eq!(r.code, 2, "{}", r.stderr);
-    assert!(r.stderr.contains("--intervals-km"), "{}", r.stderr);
-    let r = axlelife_in(
-        dir,
-        &[
-            "conditions",
-            "route.yaml",
-            "--samples",
-            "4",
-            "--out",
-            "c.json",
-        ],
-    );
-    assert_eq!(r.code, 2, "{}", r.stderr);
-    assert!(r.stderr.contains("--uncertainty"), "{}", r.stderr);
-    let r = axlelife_in(
-        dir,
-        &[
-            "conditions",
-            "route.yaml",
-            "--uncertainty",
-            "--samples",
-            "0",
-            "--out",
-            "c.json",
-        ],
-    );
-    assert_eq!(r.code, 2, "{}", r.stderr);
-    assert!(r.stderr.contains("--samples"), "{}", r.stderr);
+    let conditions = |extra: &[&str]| {
+        let mut args = vec!["conditions", "route.yaml"];
+        args.extend_from_slice(extra);
+        args.extend(["--out", "c.json"]);
+        axlelife_in(dir, &args)
+    };
+    conditions(&["--uncertainty", "--intervals-km", "50000,100000"]).bad_input(&["--intervals-km"]);
+    conditions(&["--samples", "4"]).bad_input(&["--uncertainty"]);
+    conditions(&["--uncertainty", "--samples", "0"]).bad_input(&["--samples"]);
     assert!(!dir.join("c.json").exists());
 }

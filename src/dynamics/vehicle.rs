@@ -287,6 +287,9 @@ impl VehicleLayout {
                     k: xyz(&ss.stiffness_n_per_m),
                     c: xyz(&ss.damping_n_s_per_m),
                 });
+                // The yaw damper: a linear longitudinal damper at the air spring, with no series
+                // stiffness and no blow-off (a simplification: real dampers turn spring-like
+                // above a few Hz; docs/references.md §31).
                 if ss.yaw_damper_n_s_per_m > 0.0 {
                     mb.elements.push(Element {
                         name: format!("yaw damper {} {}", i + 1, s),

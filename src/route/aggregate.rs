@@ -70,28 +70,18 @@ const SEED_CONFIDENCE_PCT: f64 = 95.0;
 /// The groups of two or more conditions that are equal up to the seed, as condition indices in
 /// order of their first member.
 fn seed_groups(conditions: &[super::condition::Condition]) -> Vec<Vec<usize>> {
-    let keys: Vec<String> = conditions
-        .iter()
-        .map(|c| {
-            let mut c = c.clone();
-            c.seed = 0;
-            c.canonical_json()
-        })
-        .collect();
-    let mut seen = vec![false; keys.len()];
-    let mut groups = Vec::new();
-    for i in 0..keys.len() {
-        if seen[i] {
-            continue;
-        }
-        let members: Vec<usize> = (i..keys.len()).filter(|&j| keys[j] == keys[i]).collect();
-        for &j in &members {
-            seen[j] = true;
-        }
-        if members.len() >= 2 {
-            groups.push(members);
-        }
+    let mut index: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, c) in conditions.iter().enumerate() {
+        let mut c = c.clone();
+        c.seed = 0;
+        let g = *index.entry(c.canonical_json()).or_insert_with(|| {
+            groups.push(Vec::new());
+            groups.len() - 1
+        });
+        groups[g].push(i);
     }
+    groups.retain(|g| g.len() >= 2);
     groups
 }
 
