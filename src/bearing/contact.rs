@@ -271,39 +271,78 @@ impl RollerContactLaw {
             w[4 * g..4 * g + 4].copy_from_slice(&wg);
             ok[4 * g..4 * g + 4].copy_from_slice(&og);
         };
+        let p = self.profile.as_deref();
+        // The crowned rollers' stiffness at the lanes' solutions (for the lanes that solved).
+        let mut kq = [0.0; 8];
         if idx.len() <= 4 {
-            let (ug, wg, og) = self.newton_lanes::<I, 1>(
-                isa,
+            let args = (
                 [four(delta, 0)],
                 [four(beta, 0)],
                 [start4(0, 0)],
                 [start4(1, 0)],
             );
+            let (ug, wg, og) = match p {
+                None => self.newton_lanes::<I, 1>(isa, args.0, args.1, args.2, args.3),
+                Some(p) => {
+                    self.newton_profiled_lanes::<I, 1>(isa, p, args.0, args.1, args.2, args.3)
+                }
+            };
             put(0, (ug[0], wg[0], og[0]));
         } else {
-            let (ug, wg, og) = self.newton_lanes::<I, 2>(
-                isa,
+            let args = (
                 [four(delta, 0), four(delta, 1)],
                 [four(beta, 0), four(beta, 1)],
                 [start4(0, 0), start4(0, 1)],
                 [start4(1, 0), start4(1, 1)],
             );
+            let (ug, wg, og) = match p {
+                None => self.newton_lanes::<I, 2>(isa, args.0, args.1, args.2, args.3),
+                Some(p) => {
+                    self.newton_profiled_lanes::<I, 2>(isa, p, args.0, args.1, args.2, args.3)
+                }
+            };
             for g in 0..2 {
                 put(g, (ug[g], wg[g], og[g]));
             }
         }
+        if let Some(p) = p {
+            for g in 0..idx.len().div_ceil(4) {
+                let (ug, wg) = (&u[4 * g..4 * g + 4], &w[4 * g..4 * g + 4]);
+                let k = self.profiled_stiffness_lanes(
+                    isa,
+                    p,
+                    ug.try_into().expect("four"),
+                    wg.try_into().expect("four"),
+                );
+                kq[4 * g..4 * g + 4].copy_from_slice(&k);
+            }
+        }
         for (l, &j) in idx.iter().enumerate() {
             let (d, f) = (delta[j], f_rad[j]);
-            let solved = if ok[l] {
-                Some([u[l], w[l]])
-            } else if warm_used[j] {
-                self.newton(d, beta[j], self.cold_start(d))
-            } else {
-                None
-            };
-            out[j] = match solved {
-                Some([u, w]) => self.finish(d, f, u, w, &mut uw[j]),
-                None => self.loads_bracketed(d, f),
+            let lanes = ok[l].then_some([u[l], w[l]]);
+            let stiffness = ok[l].then_some(kq[l]);
+            out[j] = match p {
+                None => {
+                    let solved = lanes.or_else(|| {
+                        warm_used[j]
+                            .then(|| self.newton(d, beta[j], self.cold_start(d)))
+                            .flatten()
+                    });
+                    match solved {
+                        Some([u, w]) => self.finish(d, f, u, w, &mut uw[j]),
+                        None => self.loads_bracketed(d, f),
+                    }
+                }
+                Some(p) => {
+                    let solved = lanes.or_else(|| {
+                        warm_used[j]
+                            .then(|| {
+                                self.newton_profiled(p, d, beta[j], self.cold_start_profiled(p, d))
+                            })
+                            .flatten()
+                    });
+                    self.finish_profiled(p, d, f, solved, stiffness, &mut uw[j])
+                }
             };
         }
     }
@@ -333,7 +372,10 @@ impl RollerContactLaw {
                 continue;
             }
             beta[l] = self.b * f_rad[l] / self.k;
-            (start[l], warm_used[l]) = self.newton_start(delta[l], &mut uw[l]);
+            (start[l], warm_used[l]) = match self.profile.as_deref() {
+                Some(p) => self.newton_start_profiled(p, delta[l], &mut uw[l]),
+                None => self.newton_start(delta[l], &mut uw[l]),
+            };
             idx.push(l);
         }
         for batch in idx.chunks(Self::squeezed_batch::<I>()) {
@@ -463,19 +505,56 @@ impl RollerContactLaw {
         uw: &mut [f64; 2],
     ) -> RollerLoad {
         let beta = self.b * f_rad / self.k;
+        let (start, warm) = self.newton_start_profiled(p, delta, uw);
+        let solved = self.newton_profiled(p, delta, beta, start).or_else(|| {
+            if warm {
+                self.newton_profiled(p, delta, beta, self.cold_start_profiled(p, delta))
+            } else {
+                None
+            }
+        });
+        self.finish_profiled(p, delta, f_rad, solved, None, uw)
+    }
+
+    /// The crowned roller's Newton start (`delta` > 0, or NaN): the previous solution in `uw`
+    /// as it is when both are positive, else [`Self::cold_start_profiled`]. Clears `uw` (the
+    /// solve writes it back on success); returns the start and whether it was warm.
+    #[inline]
+    fn newton_start_profiled(
+        &self,
+        p: &ProfileLaw,
+        delta: f64,
+        uw: &mut [f64; 2],
+    ) -> ([f64; 2], bool) {
         let start = std::mem::take(uw);
-        let cold = || {
-            let [u, w] = self.cold_start(delta);
-            let r = delta / (p.approach(u).0 + p.approach(w).0);
-            let scale = r.cbrt().cbrt();
-            [u * scale, w * scale]
-        };
-        let solved = if start[0] > 0.0 && start[1] > 0.0 {
-            self.newton_profiled(p, delta, beta, start)
-                .or_else(|| self.newton_profiled(p, delta, beta, cold()))
+        if start[0] > 0.0 && start[1] > 0.0 {
+            (start, true)
         } else {
-            self.newton_profiled(p, delta, beta, cold())
-        };
+            (self.cold_start_profiled(p, delta), false)
+        }
+    }
+
+    /// The straight roller's body-force-free solution scaled to the crown's approach.
+    fn cold_start_profiled(&self, p: &ProfileLaw, delta: f64) -> [f64; 2] {
+        let [u, w] = self.cold_start(delta);
+        let r = delta / (p.approach(u).0 + p.approach(w).0);
+        let scale = r.cbrt().cbrt();
+        [u * scale, w * scale]
+    }
+
+    /// The crowned roller's loads from Newton's (u, w) (`uw` written on success; it holds
+    /// (0, 0) on entry), or the bracketed solve where Newton failed or the cone load is not
+    /// positive.
+    #[inline]
+    fn finish_profiled(
+        &self,
+        p: &ProfileLaw,
+        delta: f64,
+        f_rad: f64,
+        solved: Option<[f64; 2]>,
+        stiffness: Option<f64>,
+        uw: &mut [f64; 2],
+    ) -> RollerLoad {
         match solved {
             Some([u, w]) => {
                 let qe = self.k * u.powi(10);
@@ -487,11 +566,29 @@ impl RollerContactLaw {
                 RollerLoad {
                     outer: qe,
                     inner: qi,
-                    stiffness: self.profiled_stiffness(p, u, w),
+                    stiffness: stiffness.unwrap_or_else(|| self.profiled_stiffness(p, u, w)),
                 }
             }
             None => self.loads_bracketed_profiled(p, delta, f_rad),
         }
+    }
+
+    /// [`Self::profiled_stiffness`] of four (u, w) > 0, lane by lane the scalar's bits.
+    #[inline(always)]
+    fn profiled_stiffness_lanes<I: Isa>(
+        &self,
+        isa: I,
+        p: &ProfileLaw,
+        u: [f64; 4],
+        w: [f64; 4],
+    ) -> [f64; 4] {
+        let ten_k = isa.splat(10.0 * self.k);
+        let (u, w) = (isa.load(u), isa.load(w));
+        let (u2, w2) = (u * u, w * w);
+        let (u4, w4) = (u2 * u2, w2 * w2);
+        let per_load_u = p.approach_lanes(isa, u).1 / (ten_k * (u4 * u4 * u));
+        let per_load_w = p.approach_lanes(isa, w).1 / (ten_k * (w4 * w4 * w));
+        (isa.splat(1.0) / (per_load_u + isa.splat(self.a) * per_load_w)).to_array()
     }
 
     /// dQ_e/dδ_n of a crowned roller at (u, w): 1 / (dA/dQ_e + a dA/dQ_i).
@@ -537,6 +634,72 @@ impl RollerContactLaw {
         }
         // No convergence in 40 steps (not seen): the bracketed solve decides.
         None
+    }
+
+    /// [`Self::newton_profiled`] on G groups of four lanes, as [`Self::newton_lanes`] is
+    /// [`Self::newton`]'s: each lane does the scalar iteration's operations in its order and
+    /// stops at its test, so its (u, w) is the scalar result to the bit; a lane that leaves the
+    /// domain or has not converged after the scalar's 40 iterations is marked failed.
+    #[inline(always)]
+    fn newton_profiled_lanes<I: Isa, const G: usize>(
+        &self,
+        isa: I,
+        p: &ProfileLaw,
+        delta: [[f64; 4]; G],
+        beta: [[f64; 4]; G],
+        u0: [[f64; 4]; G],
+        w0: [[f64; 4]; G],
+    ) -> NewtonGroups<G> {
+        let v = |a: [f64; 4]| isa.load(a);
+        let (delta, beta) = (delta.map(v), beta.map(v));
+        let (mut u, mut w) = (u0.map(v), w0.map(v));
+        let mut run = [isa.splat(f64::from_bits(u64::MAX)); G];
+        let mut failed = [isa.splat(0.0); G];
+        let (a, zero, one, ten) = (
+            isa.splat(self.a),
+            isa.splat(0.0),
+            isa.splat(1.0),
+            isa.splat(10.0),
+        );
+        let ten_a = isa.splat(10.0 * self.a);
+        let tol = isa.splat(1e-9);
+        for _ in 0..40 {
+            if run.iter().all(|r| r.bitmask() == 0) {
+                break;
+            }
+            for g in 0..G {
+                let (u, w, run, failed) = (&mut u[g], &mut w[g], &mut run[g], &mut failed[g]);
+                let ((au, dau), (aw, daw)) = (p.approach_lanes(isa, *u), p.approach_lanes(isa, *w));
+                let (u2, w2) = (*u * *u, *w * *w);
+                let (u4, w4) = (u2 * u2, w2 * w2);
+                let (u9, w9) = (u4 * u4 * *u, w4 * w4 * *w);
+                let g1 = au + aw - delta[g];
+                let g2 = w9 * *w - a * u9 * *u + beta[g];
+                let inv_det = one / (ten * (dau * w9 + a * daw * u9));
+                let du = -(ten * w9 * g1 - daw * g2) * inv_det;
+                let dw = -(dau * g2 + ten_a * u9 * g1) * inv_det;
+                let (un, wn) = (*u + du, *w + dw);
+                let inside = un.gt(zero) & wn.gt(zero);
+                *failed = *failed | inside.and_not(*run);
+                *run = *run & inside;
+                *u = run.select(un, *u);
+                *w = run.select(wn, *w);
+                let done = du.abs().le(tol * *u) & dw.abs().le(tol * *w);
+                *run = done.and_not(*run);
+            }
+        }
+        // Lanes still running did not converge: the scalar returns None for them.
+        for g in 0..G {
+            failed[g] = failed[g] | run[g];
+        }
+        (
+            u.map(F64x4::to_array),
+            w.map(F64x4::to_array),
+            failed.map(|f| {
+                let f = f.bitmask();
+                std::array::from_fn(|l| f & (1 << l) == 0)
+            }),
+        )
     }
 
     /// Safeguarded Newton in u on h(u) = A(u) + A(w(u)) − δ_n, w(u) = (a u¹⁰ − β)^(1/10),
@@ -1043,26 +1206,16 @@ impl BearingModel {
                     rollers[j] = law.one_ring(f_rad);
                 } else {
                     beta_s[j] = law.b * f_rad / law.k;
-                    (start_s[j], warm_used_s[j]) = if law.profile.is_some() {
-                        // The crowned law starts from the previous solution as it is.
-                        (std::mem::take(&mut warm[j]), true)
-                    } else {
-                        law.newton_start(delta, &mut warm[j])
+                    (start_s[j], warm_used_s[j]) = match law.profile.as_deref() {
+                        Some(p) => law.newton_start_profiled(p, delta, &mut warm[j]),
+                        None => law.newton_start(delta, &mut warm[j]),
                     };
                     squeezed[n_squeezed] = j;
                     n_squeezed += 1;
                 }
             }
-            // Pass 2: the squeezed rollers' contact laws: a crowned roller's one by one, a
-            // straight roller's four (eight with AVX) at a time.
-            if let Some(p) = &law.profile {
-                for &j in &squeezed[..n_squeezed] {
-                    rollers[j] = law.loads_profiled(p, delta_s[j], f_rad_s[j], &mut start_s[j]);
-                    warm[j] = start_s[j];
-                }
-            }
-            let straight = if law.profile.is_some() { 0 } else { n_squeezed };
-            for idx in squeezed[..straight].chunks(RollerContactLaw::squeezed_batch::<I>()) {
+            // Pass 2: the squeezed rollers' contact laws, four (eight with AVX) at a time.
+            for idx in squeezed[..n_squeezed].chunks(RollerContactLaw::squeezed_batch::<I>()) {
                 law.solve_squeezed(
                     isa,
                     idx,
@@ -1237,7 +1390,22 @@ mod tests {
     /// every written-back warm start identical (the coupled model's results depend on it).
     #[test]
     fn four_lane_contact_law_equals_the_scalar_one_to_the_bit() {
-        let law = law();
+        batched_law_equals_the_scalar_one_to_the_bit(&law());
+    }
+
+    /// [`four_lane_contact_law_equals_the_scalar_one_to_the_bit`] for the shipped bearing's
+    /// crowned roller (its tabulated law, approaches inside and past the table).
+    #[test]
+    fn four_lane_crowned_contact_law_equals_the_scalar_one_to_the_bit() {
+        let spec = config::load::<BearingSpec>("bearing", "tbu-130x240x160")
+            .unwrap()
+            .value;
+        let law = RollerContactLaw::new(&BearingGeometry::from_spec(&spec));
+        assert!(law.profile.is_some(), "the shipped roller is crowned");
+        batched_law_equals_the_scalar_one_to_the_bit(&law);
+    }
+
+    fn batched_law_equals_the_scalar_one_to_the_bit(law: &RollerContactLaw) {
         let mut next = uniform(0x9e37_79b9_7f4a_7c15u64);
         // The portable four lanes, and the AVX copy where the CPU has AVX.
         // (`host_has_avx`: see build.rs; without AVX only the portable lanes exist.)

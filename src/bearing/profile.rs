@@ -19,6 +19,7 @@
 
 use super::geometry::BearingGeometry;
 use crate::config::{ProfileShape, RollerProfileSpec};
+use crate::cpu::{F64x4, Isa};
 
 /// ISO/TS 16281's reference crown coefficient for tapered rollers, in P = k D_we ln(…).
 pub const ISO_REFERENCE_TAPERED: f64 = 0.00045;
@@ -356,6 +357,37 @@ impl ProfileLaw {
         (
             u9 * h,
             9.0 * u8 * h + u9 * dh_dt * self.inv_step * self.inv_u0,
+        )
+    }
+
+    /// [`Self::approach`] of four u at once, lane by lane the scalar operations in their order
+    /// (so each lane's bits are the scalar's): the table rows looked up per lane and
+    /// transposed, the cubic evaluated on the lanes, the tail selected where u is past the
+    /// table (or NaN).
+    #[inline(always)]
+    pub fn approach_lanes<I: Isa>(&self, isa: I, u: I::F64x4) -> (I::F64x4, I::F64x4) {
+        let u2 = u * u;
+        let u4 = u2 * u2;
+        let u8 = u4 * u4;
+        let u9 = u8 * u;
+        let (inv_u0, inv_step) = (isa.splat(self.inv_u0), isa.splat(self.inv_step));
+        let x = u * inv_u0 * inv_step;
+        // x < len, false for NaN: the scalar's `x.is_nan() || x >= len` is the tail.
+        let in_table = isa.splat(self.cubic.len() as f64).gt(x);
+        let x = in_table.select(x, isa.splat(0.0));
+        let lanes = x.to_array();
+        // As the scalar `x as usize`: x ≥ 0 truncated (a negative x, never passed, gives row 0).
+        let row = |l: usize| &self.cubic[lanes[l] as usize];
+        let [c0, c1, c2, c3] = isa.columns([row(0), row(1), row(2), row(3)]);
+        let t = x - x.trunc();
+        let h = ((c3 * t + c2) * t + c1) * t + c0;
+        let dh_dt = (isa.splat(3.0) * c3 * t + isa.splat(2.0) * c2) * t + c1;
+        let nine_u8 = isa.splat(9.0) * u8;
+        let table = (u9 * h, nine_u8 * h + u9 * dh_dt * inv_step * inv_u0);
+        let tail = (u9 + isa.splat(self.tail), nine_u8);
+        (
+            in_table.select(table.0, tail.0),
+            in_table.select(table.1, tail.1),
         )
     }
 

@@ -36,6 +36,9 @@ pub trait Isa: Copy {
     const AVX: bool;
     fn splat(self, x: f64) -> Self::F64x4;
     fn load(self, a: [f64; 4]) -> Self::F64x4;
+    /// Four rows of four, transposed: column `c` holds `rows[l][c]` in lane `l` (a table's
+    /// entries looked up per lane).
+    fn columns(self, rows: [&[f64; 4]; 4]) -> [Self::F64x4; 4];
 }
 
 /// The operations the kernels use, lane-wise. Comparisons give masks (all bits set where
@@ -52,6 +55,8 @@ pub trait F64x4:
 {
     fn to_array(self) -> [f64; 4];
     fn abs(self) -> Self;
+    /// Rounded towards zero (`f64::trunc`).
+    fn trunc(self) -> Self;
     fn gt(self, o: Self) -> Self;
     fn le(self, o: Self) -> Self;
     /// `!self & o` of two masks.
@@ -73,6 +78,10 @@ impl Isa for Portable {
     fn load(self, a: [f64; 4]) -> wide::f64x4 {
         wide::f64x4::from(a)
     }
+    #[inline(always)]
+    fn columns(self, rows: [&[f64; 4]; 4]) -> [wide::f64x4; 4] {
+        std::array::from_fn(|c| wide::f64x4::from(rows.map(|r| r[c])))
+    }
 }
 
 impl F64x4 for wide::f64x4 {
@@ -83,6 +92,10 @@ impl F64x4 for wide::f64x4 {
     #[inline(always)]
     fn abs(self) -> Self {
         wide::f64x4::abs(self)
+    }
+    #[inline(always)]
+    fn trunc(self) -> Self {
+        wide::f64x4::from(wide::f64x4::to_array(self).map(f64::trunc))
     }
     #[inline(always)]
     fn gt(self, o: Self) -> Self {
@@ -133,6 +146,21 @@ mod avx {
         fn load(self, a: [f64; 4]) -> Avx4 {
             Avx4(unsafe { _mm256_loadu_pd(a.as_ptr()) })
         }
+        #[inline(always)]
+        fn columns(self, rows: [&[f64; 4]; 4]) -> [Avx4; 4] {
+            unsafe {
+                let [r0, r1, r2, r3] = rows.map(|r| _mm256_loadu_pd(r.as_ptr()));
+                // (r0₀ r1₀ r0₂ r1₂), (r0₁ r1₁ r0₃ r1₃), and the same of rows 2 and 3.
+                let (lo01, hi01) = (_mm256_unpacklo_pd(r0, r1), _mm256_unpackhi_pd(r0, r1));
+                let (lo23, hi23) = (_mm256_unpacklo_pd(r2, r3), _mm256_unpackhi_pd(r2, r3));
+                [
+                    Avx4(_mm256_permute2f128_pd::<0x20>(lo01, lo23)),
+                    Avx4(_mm256_permute2f128_pd::<0x20>(hi01, hi23)),
+                    Avx4(_mm256_permute2f128_pd::<0x31>(lo01, lo23)),
+                    Avx4(_mm256_permute2f128_pd::<0x31>(hi01, hi23)),
+                ]
+            }
+        }
     }
 
     macro_rules! binary {
@@ -176,6 +204,10 @@ mod avx {
             })
         }
         #[inline(always)]
+        fn trunc(self) -> Avx4 {
+            Avx4(unsafe { _mm256_round_pd::<{ _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC }>(self.0) })
+        }
+        #[inline(always)]
         fn gt(self, o: Avx4) -> Avx4 {
             Avx4(unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0) })
         }
@@ -212,6 +244,10 @@ impl Isa for Avx {
     fn load(self, a: [f64; 4]) -> wide::f64x4 {
         Portable.load(a)
     }
+    #[inline(always)]
+    fn columns(self, rows: [&[f64; 4]; 4]) -> [wide::f64x4; 4] {
+        Portable.columns(rows)
+    }
 }
 
 #[cfg(test)]
@@ -244,6 +280,7 @@ mod tests {
                 assert_eq!(bits((va / vb).to_array()), lane(&|x, y| x / y));
                 assert_eq!(bits((-va).to_array()), lane(&|x, _| -x));
                 assert_eq!(bits(va.abs().to_array()), lane(&|x, _| x.abs()));
+                assert_eq!(bits(va.trunc().to_array()), lane(&|x, _| x.trunc()));
                 let gt = va.gt(vb).bitmask();
                 let le = va.le(vb).bitmask();
                 for l in 0..4 {
@@ -259,6 +296,12 @@ mod tests {
                 assert_eq!((m | va.le(vb)).bitmask(), gt | le);
                 assert_eq!(m.and_not(va.le(vb)).bitmask(), le & !gt);
             }
+        }
+        let rows: [[f64; 4]; 4] = std::array::from_fn(|r| std::array::from_fn(|c| vals[r + c]));
+        let cols = isa.columns([&rows[0], &rows[1], &rows[2], &rows[3]]);
+        for (c, col) in cols.iter().enumerate() {
+            let want: [f64; 4] = std::array::from_fn(|l| rows[l][c]);
+            assert_eq!(col.to_array().map(f64::to_bits), want.map(f64::to_bits));
         }
     }
 
