@@ -123,6 +123,21 @@ fn a_life_only_input_simulates_nothing_new() {
         "{s}"
     );
     assert_eq!(s["rank_correlation_l10"], 0.0);
+    // The route's one seed per condition: no seed interval to read against the spread.
+    assert_eq!(a["seeds_per_condition"], 1);
+    assert!(a["bearings"][0].get("max_seed_half_width_pct").is_none());
+    // `--seeds-per-condition 2`: each condition twice over (the first seed's from the cache),
+    // and every bearing's widest seed interval over the samples.
+    let b = study(dir, "b", &["--seeds-per-condition", "2"]);
+    assert_eq!(b["seeds_per_condition"], 2);
+    assert_eq!(b["conditions"], 4);
+    assert_eq!(b["timing"]["conditions_simulated"], 2);
+    for bearing in b["bearings"].as_array().unwrap() {
+        let w = bearing["max_seed_half_width_pct"].as_f64().unwrap();
+        assert!(w > 0.0 && w < 100.0, "{bearing}");
+    }
+    let md = std::fs::read_to_string(dir.join("b").join("uncertainty.md")).unwrap();
+    assert!(md.contains("2 irregularity seeds per condition"), "{md}");
 }
 
 #[test]
@@ -166,6 +181,8 @@ fn bad_studies_are_refused_before_any_simulation() {
     run(&[]).bad_input(&["uncertainty.inputs[0].high", "must be ≥ low"]);
     write_file(dir, "route.yaml", &route(INPUTS));
     run(&["--samples", "0"]).bad_input(&["--samples", "1–1024"]);
+    run(&["--seeds-per-condition", "0"]).bad_input(&["--seeds-per-condition", "1–16"]);
+    run(&["--seeds-per-condition", "17"]).bad_input(&["--seeds-per-condition", "1–16", "17"]);
     run(&["--method", "halton"]).bad_input(&["--method", "allowed: lhs, sobol"]);
     // Sobol: N(d + 2) runs, at most 1024: N = 205 with 3 inputs is 1025.
     run(&["--method", "sobol", "--samples", "205"]).bad_input(&["--samples", "1–204", "1025"]);

@@ -50,7 +50,14 @@ fn a_sharded_study_merges_to_the_single_machine_study() {
     let dir = tmp.path();
     write_file(dir, "route.yaml", &route());
     write_file(dir, "rules.yaml", RULES);
-    let design = ["--samples", "3", "--seed", "11"];
+    let design = [
+        "--samples",
+        "3",
+        "--seed",
+        "11",
+        "--seeds-per-condition",
+        "2",
+    ];
     let mut args = vec![
         "conditions",
         "route.yaml",
@@ -61,8 +68,9 @@ fn a_sharded_study_merges_to_the_single_machine_study() {
     args.extend(design);
     args.extend(["--out", "c.json"]);
     let out = ok(dir, &args);
-    // 3 samples × 2 polygon states; the clearance moves every condition, the reliability none.
-    assert!(out.contains("6 distinct conditions"), "{out}");
+    // 3 samples × 2 polygon states × 2 seeds; the clearance moves every condition, the
+    // reliability none.
+    assert!(out.contains("12 distinct conditions"), "{out}");
     ok(
         dir,
         &[
@@ -79,7 +87,7 @@ fn a_sharded_study_merges_to_the_single_machine_study() {
     let r = axlelife_in(dir, &merge);
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(
-        r.stderr.contains("3 of 6 conditions are missing"),
+        r.stderr.contains("6 of 12 conditions are missing"),
         "{}",
         r.stderr
     );
@@ -98,7 +106,7 @@ fn a_sharded_study_merges_to_the_single_machine_study() {
     );
     let out = ok(dir, &merge);
     assert!(
-        out.contains("uncertainty study of 3 samples (6 conditions) merged"),
+        out.contains("uncertainty study of 3 samples (12 conditions) merged"),
         "{out}"
     );
     // The same study from one machine.
@@ -111,6 +119,7 @@ fn a_sharded_study_merges_to_the_single_machine_study() {
     let m = json_without_timing(&merged.join("uncertainty.json"));
     assert_eq!(m, json_without_timing(&single.join("uncertainty.json")));
     assert_eq!(m["samples"], 3);
+    assert_eq!(m["seeds_per_condition"], 2);
     assert_eq!(m["verdicts"]["checks"].as_array().unwrap().len(), 1 + 8);
     for k in 1..=3 {
         let f = format!("samples/{k:04}.json");

@@ -528,6 +528,7 @@ def uncertainty(
     *,
     method: str = "lhs",
     seed: Optional[int] = None,
+    seeds_per_condition: Optional[int] = None,
     rules: Optional[str] = None,
     cache_dir: Optional[PathArg] = None,
     threads: Optional[int] = None,
@@ -538,7 +539,8 @@ def uncertainty(
     """Uncertainty study, as ``axlelife uncertainty ROUTE --samples N``: the route at every
     sample of a seeded Latin hypercube (``method="lhs"``) or Saltelli design (``"sobol"``, N(d +
     2) runs with Sobol' indices) over its ``uncertainty:`` inputs; with ``rules``, the rules
-    judged over the samples (``quantile:``, ``min_pass_probability:``)."""
+    judged over the samples (``quantile:``, ``min_pass_probability:``);
+    ``seeds_per_condition`` as ``--seeds-per-condition`` (default: the route's)."""
     src, origin = _source(route)
     return Uncertainty(
         _with_progress(
@@ -550,6 +552,7 @@ def uncertainty(
                 samples=samples,
                 method=method,
                 seed=seed,
+                seeds_per_condition=seeds_per_condition,
                 rules=rules,
                 cache_dir=_path(cache_dir),
                 no_cache=no_cache,

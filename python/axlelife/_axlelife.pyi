@@ -67,7 +67,8 @@ def plan(route: str, origin: Optional[str] = None, *, rules: str,
          threads: Optional[int] = None, out: Optional[str] = None,
          interval_reports: bool = False, progress: _Progress = None) -> Plan: ...
 def uncertainty(route: str, origin: Optional[str] = None, *, samples: int = 32,
-                method: str = "lhs", seed: Optional[int] = None, rules: Optional[str] = None,
+                method: str = "lhs", seed: Optional[int] = None,
+                seeds_per_condition: Optional[int] = None, rules: Optional[str] = None,
                 cache_dir: Optional[str] = None, no_cache: bool = False,
                 threads: Optional[int] = None, out: Optional[str] = None,
                 progress: _Progress = None) -> Uncertainty: ...

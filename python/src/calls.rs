@@ -172,7 +172,7 @@ pub fn plan(
 }
 
 #[pyfunction]
-#[pyo3(signature = (route, origin=None, *, samples=32, method="lhs".to_string(), seed=None, rules=None, cache_dir=None, no_cache=false, threads=None, out=None, progress=None))]
+#[pyo3(signature = (route, origin=None, *, samples=32, method="lhs".to_string(), seed=None, seeds_per_condition=None, rules=None, cache_dir=None, no_cache=false, threads=None, out=None, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn uncertainty(
     py: Python<'_>,
@@ -181,6 +181,7 @@ pub fn uncertainty(
     samples: usize,
     method: String,
     seed: Option<u64>,
+    seeds_per_condition: Option<u32>,
     rules: Option<String>,
     cache_dir: Option<PathBuf>,
     no_cache: bool,
@@ -195,9 +196,17 @@ pub fn uncertainty(
     };
     let design = py_ok(
         py,
-        cli::uncertainty::design(samples, &method, seed, rules.as_deref(), threads, || {
-            input.route()
-        }),
+        cli::uncertainty::design(
+            &cli::uncertainty::StudyOptions {
+                samples,
+                method,
+                seed,
+                seeds_per_condition,
+            },
+            rules.as_deref(),
+            threads,
+            || input.route(),
+        ),
     )?;
     py_ok(py, out_ok(out.as_deref()))?;
     let cache = py_ok(py, cache(cache_dir, no_cache))?;

@@ -196,14 +196,16 @@ def test_plan_matches_cli(session_dir, small_route, cli, tmp_path):
 
 def test_uncertainty_matches_cli(session_dir, small_route, cli, tmp_path):
     u = axlelife.uncertainty(
-        small_route, samples=3, cache_dir=session_dir / "py-cache", out=tmp_path / "py", progress=False
+        small_route, samples=3, seeds_per_condition=1, cache_dir=session_dir / "py-cache",
+        out=tmp_path / "py", progress=False,
     )
     cli(
-        "uncertainty", small_route, "--samples", "3", "--out", tmp_path / "cli",
-        "--cache-dir", session_dir / "cli-cache", "--quiet",
+        "uncertainty", small_route, "--samples", "3", "--seeds-per-condition", "1",
+        "--out", tmp_path / "cli", "--cache-dir", session_dir / "cli-cache", "--quiet",
     )
     same_folder(tmp_path / "py", tmp_path / "cli", "uncertainty.json")
     assert u.json["samples"] == 3
+    assert u.json["seeds_per_condition"] == 1
     assert "Uncertainty study" in u._repr_html_()
     # check of the study: the same verdicts as the CLI's check of the same file.
     study = tmp_path / "py" / "uncertainty.json"

@@ -81,7 +81,7 @@ pub struct RollerContactLaw {
 impl RollerContactLaw {
     pub fn new(g: &BearingGeometry) -> Self {
         let k = g.contact_stiffness();
-        let profile = ProfileLaw::new(&Laminae::new(g, &g.profile), k).map(Arc::new);
+        let profile = ProfileLaw::shared(&Laminae::new(g, &g.profile), k);
         RollerContactLaw {
             profile,
             ..Self::straight(g)

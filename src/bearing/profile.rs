@@ -20,6 +20,8 @@
 use super::geometry::BearingGeometry;
 use crate::config::{ProfileShape, RollerProfileSpec};
 use crate::cpu::{F64x4, Isa};
+use std::collections::VecDeque;
+use std::sync::{Arc, Mutex};
 
 /// ISO/TS 16281's reference crown coefficient for tapered rollers, in P = k D_we ln(…).
 pub const ISO_REFERENCE_TAPERED: f64 = 0.00045;
@@ -234,6 +236,20 @@ mod tests {
     }
 
     #[test]
+    fn a_shared_law_is_the_law_built_once() {
+        let l = laminae(RollerProfileSpec::default());
+        let k = l.k_lamina * l.n() as f64;
+        let (a, b) = (ProfileLaw::shared(&l, k), ProfileLaw::shared(&l, k));
+        let (a, b) = (a.unwrap(), b.unwrap());
+        assert!(Arc::ptr_eq(&a, &b));
+        assert_eq!(*a, ProfileLaw::new(&l, k).unwrap());
+        // Another stiffness: another law.
+        let c = ProfileLaw::shared(&l, 2.0 * k).unwrap();
+        assert_eq!(*c, ProfileLaw::new(&l, 2.0 * k).unwrap());
+        assert_ne!(*a, *c);
+    }
+
+    #[test]
     fn tabulated_law_follows_the_lamina_law() {
         // The dynamics' tabulated law against the lamina law: relative approach error below
         // 1e-3 everywhere (measured on 16× the table's resolution, up to 400 MN).
@@ -294,6 +310,9 @@ pub struct ProfileLaw {
     tail: f64,
 }
 
+/// Laws kept by [`ProfileLaw::shared`] (40 kB each).
+pub const SHARED_LAWS: usize = 16;
+
 /// Table end in s = u/u₀ and nodes per unit of s.
 const TABLE_S_MAX: f64 = 2.5;
 const TABLE_NODES_PER_S: f64 = 512.0;
@@ -335,6 +354,28 @@ impl ProfileLaw {
             cubic,
             tail: u_end.powi(9) * (data[nodes - 1].0 - 1.0),
         })
+    }
+
+    /// [`Self::new`], shared: the law of the same laminae and stiffness built once per
+    /// process (every condition of a route builds its bearing's law twice, for the dynamics
+    /// and for the life, about 6 ms each). Keyed by the exact inputs (`Debug` forms, f64 by
+    /// their bits), so a hit is the law [`Self::new`] would build; the last
+    /// [`SHARED_LAWS`] laws are kept.
+    pub fn shared(laminae: &Laminae, k: f64) -> Option<Arc<Self>> {
+        static LAWS: Mutex<VecDeque<(String, Option<Arc<ProfileLaw>>)>> =
+            Mutex::new(VecDeque::new());
+        let key = format!("{laminae:?} {}", k.to_bits());
+        let lock = || LAWS.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, law)) = lock().iter().find(|(k, _)| *k == key) {
+            return law.clone();
+        }
+        let law = Self::new(laminae, k).map(Arc::new);
+        let mut laws = lock();
+        if laws.len() >= SHARED_LAWS {
+            laws.pop_front();
+        }
+        laws.push_back((key, law.clone()));
+        law
     }
 
     /// Approach A(u) and its slope dA/du.

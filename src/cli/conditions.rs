@@ -37,6 +37,10 @@ pub struct ConditionsArgs {
     /// With `--uncertainty`: the design's seed (default: each route's seed).
     #[arg(long, requires = "uncertainty")]
     pub seed: Option<u64>,
+    /// With `--uncertainty`: irregularity seeds per condition in every sample, 1–16 (default:
+    /// each route's `simulation.seeds_per_condition`).
+    #[arg(long, requires = "uncertainty")]
+    pub seeds_per_condition: Option<u32>,
     /// Result on stdout as `--format text|json|markdown` (`--json` = json).
     #[command(flatten)]
     pub output: super::output_format::FormatArgs,
@@ -75,15 +79,17 @@ fn studies(
     a: &ConditionsArgs,
     loaded: &[route::RouteInputs],
 ) -> crate::Result<Vec<Option<super::uncertainty::Design>>> {
+    let opts = super::uncertainty::StudyOptions {
+        samples: a.samples,
+        method: a.method.clone(),
+        seed: a.seed,
+        seeds_per_condition: a.seeds_per_condition,
+    };
     loaded
         .iter()
         .map(|inputs| {
             a.uncertainty
-                .then(|| {
-                    super::uncertainty::design(a.samples, &a.method, a.seed, None, Some(1), || {
-                        Ok(inputs.clone())
-                    })
-                })
+                .then(|| super::uncertainty::design(&opts, None, Some(1), || Ok(inputs.clone())))
                 .transpose()
         })
         .collect()
@@ -145,6 +151,7 @@ pub fn run(a: ConditionsArgs) -> crate::Result<u8> {
                     samples: d.points,
                     method: d.method.name().into(),
                     seed: d.seed,
+                    seeds_per_condition: a.seeds_per_condition,
                 };
                 (plan, d.conditions())
             }),

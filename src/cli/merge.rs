@@ -275,14 +275,13 @@ fn write_study(
     cache: &Cache,
     start: Instant,
 ) -> crate::Result<(u8, serde_json::Value)> {
-    let mut d = super::uncertainty::design(
-        study.samples,
-        &study.method,
-        Some(study.seed),
-        None,
-        Some(s.threads),
-        || Ok(inputs.clone()),
-    )?;
+    let opts = super::uncertainty::StudyOptions {
+        samples: study.samples,
+        method: study.method.clone(),
+        seed: Some(study.seed),
+        seeds_per_condition: study.seeds_per_condition,
+    };
+    let mut d = super::uncertainty::design(&opts, None, Some(s.threads), || Ok(inputs.clone()))?;
     d.rules = s.rules.clone();
     let quiet = super::progress::Reporter::new(super::progress::Mode::Quiet, "condition");
     let (study_out, reports) =

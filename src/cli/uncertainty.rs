@@ -31,6 +31,11 @@ pub struct UncertaintyArgs {
     /// Seed of the design (default: the route's seed).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Irregularity seeds per condition in every sample, 1–16 (default: the route's
+    /// `simulation.seeds_per_condition`). One halves a dynamics study's cost; the study then
+    /// shows no seed-to-seed interval, so compare the route's own (`run`) with the spread.
+    #[arg(long)]
+    pub seeds_per_condition: Option<u32>,
     /// Acceptance rules (path or built-in name), judged over the samples (plain rules at the
     /// worst sample, `quantile:` and `min_pass_probability:` rules at their statistic): exit 1
     /// when an error-severity rule fails.
@@ -45,6 +50,16 @@ pub struct UncertaintyArgs {
     pub exec: super::run::ExecArgs,
     #[command(flatten)]
     pub output: super::output_format::FormatArgs,
+}
+
+/// The design a study is asked for: `--samples`, `--method`, `--seed`,
+/// `--seeds-per-condition` (as `uncertainty` and `conditions --uncertainty` take them).
+#[derive(Debug, Clone)]
+pub struct StudyOptions {
+    pub samples: usize,
+    pub method: String,
+    pub seed: Option<u64>,
+    pub seeds_per_condition: Option<u32>,
 }
 
 /// `--method`, parsed.
@@ -114,28 +129,48 @@ pub struct Design {
     /// `--samples`: the points (LHS) or base points (Sobol) of the design.
     pub points: usize,
     pub seed: u64,
+    /// Irregularity seeds per condition of every sample (the route's unless overridden).
+    pub seeds_per_condition: u32,
     /// `values[run][input]`.
     pub values: Vec<Vec<f64>>,
     samples: Samples,
     conditions: BTreeMap<String, route::condition::Condition>,
 }
 
-/// Everything `uncertainty` checks before simulating (in this order: the method, threads,
-/// rules, the route from `load_route`, its `uncertainty:` block and `samples` against the
-/// design's runs), and the design built: `samples` points of a Latin hypercube (`lhs`) or base
-/// points of Saltelli's design (`sobol`), seeded by `seed` or the route's seed.
+/// `--seeds-per-condition`, checked as the route's field is.
+fn check_seeds(seeds: Option<u32>) -> crate::Result<()> {
+    match seeds {
+        Some(n) if !(1..=16).contains(&n) => Err(InputError::new(
+            "must be 1–16 (as the route's simulation.seeds_per_condition)",
+        )
+        .field("--seeds-per-condition")
+        .value(n)
+        .into()),
+        _ => Ok(()),
+    }
+}
+
+/// Everything `uncertainty` checks before simulating (in this order: the method, the seeds
+/// per condition, threads, rules, the route from `load_route`, its `uncertainty:` block and
+/// `samples` against the design's runs), and the design built: `samples` points of a Latin
+/// hypercube (`lhs`) or base points of Saltelli's design (`sobol`), seeded by `seed` or the
+/// route's seed, every sample with `seeds_per_condition` or the route's seeds.
 pub fn design(
-    samples: usize,
-    method: &str,
-    seed: Option<u64>,
+    opts: &StudyOptions,
     rules: Option<&str>,
     threads: Option<usize>,
     load_route: impl FnOnce() -> crate::Result<route::RouteInputs>,
 ) -> crate::Result<Design> {
-    let method = parse_method(method)?;
+    let (samples, seed) = (opts.samples, opts.seed);
+    let method = parse_method(&opts.method)?;
+    check_seeds(opts.seeds_per_condition)?;
     let threads = threads_or_cores(threads)?;
     let rules = rules.map(crate::rules::load).transpose()?;
-    let base = load_route()?;
+    let mut base = load_route()?;
+    if let Some(n) = opts.seeds_per_condition {
+        base.route.value.simulation.seeds_per_condition = n;
+    }
+    let seeds_per_condition = base.route.value.simulation.seeds_per_condition;
     let spec = base.route.value.uncertainty.clone().ok_or_else(|| {
         crate::config::field_error(
             &base.route,
@@ -157,6 +192,7 @@ pub fn design(
         method,
         points: samples,
         seed,
+        seeds_per_condition,
         values,
         samples: sample_routes,
         conditions,
@@ -216,6 +252,7 @@ impl Design {
                 method: self.method,
                 points: self.points,
                 seed: self.seed,
+                seeds_per_condition: self.seeds_per_condition,
                 inputs: &self.inputs,
                 values: &self.values,
                 rules: self.rules.as_ref(),
@@ -230,14 +267,15 @@ impl Design {
 
 pub fn run(a: UncertaintyArgs) -> crate::Result<u8> {
     let start = Instant::now();
-    let d = design(
-        a.samples,
-        &a.method,
-        a.seed,
-        a.rules.as_deref(),
-        a.exec.threads,
-        || route::load(&a.route),
-    )?;
+    let opts = StudyOptions {
+        samples: a.samples,
+        method: a.method.clone(),
+        seed: a.seed,
+        seeds_per_condition: a.seeds_per_condition,
+    };
+    let d = design(&opts, a.rules.as_deref(), a.exec.threads, || {
+        route::load(&a.route)
+    })?;
     let name = d.base.route.value.name.clone();
     let out = a
         .out

@@ -40,6 +40,7 @@ impl WheelProfile for RoundWheel {
 use crate::excitation::defects::TrackDefects;
 use crate::excitation::polygon::WheelPolygon;
 use crate::excitation::profile::RailIrregularity;
+use std::sync::Arc;
 
 /// The same polygon on both wheels of a wheelset (the paper's "no phase difference between the
 /// two wheels").
@@ -55,9 +56,10 @@ impl WheelProfile for WheelPolygon {
 /// rail-top height seen by the dynamics (upwards positive) is their negative sum.
 #[derive(Debug, Clone, Default)]
 pub struct RailInput {
-    pub irregularity: Option<RailIrregularity>,
+    /// Shared: conditions on the same track sample hold one copy (`route::rail_samples`).
+    pub irregularity: Option<Arc<RailIrregularity>>,
     /// Short-wave rail roughness (vertical, per rail), on its own finer grid.
-    pub roughness: Option<RailIrregularity>,
+    pub roughness: Option<Arc<RailIrregularity>>,
     pub defects: TrackDefects,
 }
 

@@ -487,8 +487,8 @@ fn rail_input(inp: &VehicleCaseInputs, speed: f64) -> Result<RailInput, Error> {
         _ => None,
     };
     Ok(RailInput {
-        irregularity: irr,
-        roughness,
+        irregularity: irr.map(std::sync::Arc::new),
+        roughness: roughness.map(std::sync::Arc::new),
         defects: TrackDefects::new(dips),
     })
 }

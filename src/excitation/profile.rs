@@ -165,6 +165,11 @@ pub struct RailIrregularity {
 }
 
 impl RailIrregularity {
+    /// Bytes of its samples.
+    pub fn bytes(&self) -> usize {
+        self.data.len() * std::mem::size_of::<[f64; 4]>()
+    }
+
     /// A flat track (all zero) — for runs without irregularity.
     pub fn flat() -> Self {
         RailIrregularity {

@@ -54,7 +54,7 @@ impl LaminaModel {
     pub fn new(g: &BearingGeometry) -> Self {
         let laminae = Laminae::new(g, &g.profile);
         let k = g.contact_stiffness();
-        let law = ProfileLaw::new(&laminae, k).map(Arc::new);
+        let law = ProfileLaw::shared(&laminae, k);
         // k_s in N/µm^(10/9): N/m^(10/9) × (1e-6)^(10/9).
         let k_s = laminae.k_lamina * 1e-6f64.powf(10.0 / 9.0);
         let factor = |f: f64, m: f64| (f * k_s).powf(m);

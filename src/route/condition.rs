@@ -591,19 +591,31 @@ fn build_rail(
     c: &Condition,
     start_m: f64,
 ) -> Result<crate::dynamics::excitation_input::RailInput, Error> {
+    use super::rail_samples::shared;
     use crate::excitation::{synthesise, Spectrum, TrackDefects};
     let len = irregularity_length_m(c);
+    let synthesised = |s: &Spectrum| {
+        let key = format!(
+            "geometry {s:?} {} {} {}",
+            len.to_bits(),
+            IRREGULARITY_DX_M.to_bits(),
+            c.seed
+        );
+        shared(key, || {
+            Ok(synthesise(s, len, IRREGULARITY_DX_M, c.seed)?.to_rail_irregularity())
+        })
+    };
     let mut geometry = None;
-    let grid = match &c.irregularity {
+    let irregularity = match &c.irregularity {
         IrregularityInput::Spectrum { name, scale } => {
             let s = Spectrum::load(name)?.with_scale(*scale);
-            let g = synthesise(&s, len, IRREGULARITY_DX_M, c.seed)?;
+            let g = synthesised(&s)?;
             geometry = Some(s);
             g
         }
         IrregularityInput::SpectrumFile { path, scale, .. } => {
             let s = Spectrum::from_csv(std::path::Path::new(path))?.with_scale(*scale);
-            let g = synthesise(&s, len, IRREGULARITY_DX_M, c.seed)?;
+            let g = synthesised(&s)?;
             geometry = Some(s);
             g
         }
@@ -614,7 +626,7 @@ fn build_rail(
             // The window starts at the file's first distance: the car's rear wheelset starts
             // 20 m behind the route origin, so shift the profile to begin there.
             g.s0_m = -30.0 + start_m;
-            g
+            std::sync::Arc::new(g.to_rail_irregularity())
         }
     };
     let mut dips = Vec::new();
@@ -639,18 +651,32 @@ fn build_rail(
             x += j.spacing_m;
         }
     }
-    Ok(crate::dynamics::excitation_input::RailInput {
-        irregularity: Some(grid.to_rail_irregularity()),
-        roughness: match &c.rail_roughness {
-            Some(r) => Some(crate::dynamics::vehicle_case::rail_roughness(
-                r,
-                geometry.as_ref(),
-                len + start_m,
+    let roughness = match &c.rail_roughness {
+        Some(r) => {
+            let half_length =
+                crate::dynamics::vehicle_case::contact_half_length_m(&c.vehicle, c.payload_kg)?;
+            let length = len + start_m;
+            let key = format!(
+                "roughness {r:?} {geometry:?} {} {} {}",
+                length.to_bits(),
                 c.seed,
-                crate::dynamics::vehicle_case::contact_half_length_m(&c.vehicle, c.payload_kg)?,
-            )?),
-            None => None,
-        },
+                half_length.to_bits()
+            );
+            Some(shared(key, || {
+                crate::dynamics::vehicle_case::rail_roughness(
+                    r,
+                    geometry.as_ref(),
+                    length,
+                    c.seed,
+                    half_length,
+                )
+            })?)
+        }
+        None => None,
+    };
+    Ok(crate::dynamics::excitation_input::RailInput {
+        irregularity: Some(irregularity),
+        roughness,
         defects: TrackDefects::new(dips),
     })
 }

@@ -195,8 +195,15 @@ pub fn execute(
             }
         }
     }
-    let todo: Vec<usize> = (0..conditions.len())
+    // In the order that runs conditions on the same track sample one after the other (the
+    // samples are then synthesised once: `rail_samples`).
+    let missing: Vec<usize> = (0..conditions.len())
         .filter(|&i| results[i].is_none())
+        .collect();
+    let refs: Vec<&Condition> = missing.iter().map(|&i| &conditions[i]).collect();
+    let todo: Vec<usize> = super::rail_samples::rail_order(&refs)
+        .into_iter()
+        .map(|k| missing[k])
         .collect();
     // Progress by simulated time: every condition weighs its settle + window.
     let cost: Vec<f64> = todo

@@ -11,6 +11,7 @@ pub mod condition;
 pub mod execute;
 pub mod expand;
 pub mod merge;
+pub mod rail_samples;
 pub mod shard;
 pub mod signoff;
 pub mod sweep;

@@ -82,6 +82,9 @@ pub struct PlannedStudy {
     /// `lhs` or `sobol`.
     pub method: String,
     pub seed: u64,
+    /// `--seeds-per-condition`, when given (absent: the route's own).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds_per_condition: Option<u32>,
 }
 
 /// One condition of a conditions file.

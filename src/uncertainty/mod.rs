@@ -42,6 +42,9 @@ pub struct Study {
     pub base_samples: Option<usize>,
     /// Seed of the design (the conditions keep their own irregularity seeds).
     pub seed: u64,
+    /// Irregularity seeds per condition in every sample (`--seeds-per-condition`, default the
+    /// route's).
+    pub seeds_per_condition: u32,
     pub inputs: Vec<crate::config::uncertainty::UncertainInput>,
     pub bearings: Vec<BearingSpread>,
     pub sensitivity: Vec<Sensitivity>,
@@ -82,6 +85,12 @@ pub struct BearingSpread {
     pub lnm_km: Spread,
     /// 95 % bootstrap interval of `l10_km.p5`: whether the samples were enough.
     pub l10_p5_ci95_km: [f64; 2],
+    /// The widest seed-to-seed interval of the bearing's L10 over the samples, half-width
+    /// over the L10, % (each sample's `bearings[].convergence.l10_seed_interval`): the
+    /// irregularity sampling's share, to read against the spread. Absent with one seed per
+    /// condition.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_seed_half_width_pct: Option<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -264,6 +273,7 @@ pub struct StudyInputs<'a> {
     /// `--samples`: the points (LHS) or base points (Sobol) of the design.
     pub points: usize,
     pub seed: u64,
+    pub seeds_per_condition: u32,
     pub inputs: &'a [crate::config::uncertainty::UncertainInput],
     pub values: &'a [Vec<f64>],
     pub rules: Option<&'a RuleSet>,
@@ -288,6 +298,17 @@ pub fn summarise(s: StudyInputs, reports: &[Report]) -> crate::Result<Study> {
                 l10_rainflow_km: spread(&column(b, &|x| x.l10_rainflow_km)),
                 lnm_km: spread(&column(b, &|x| x.lnm_km)),
                 l10_p5_ci95_km: stats::bootstrap_p5(&l10, s.seed ^ b as u64),
+                max_seed_half_width_pct: reports
+                    .iter()
+                    .map(|r| {
+                        r.bearings[b]
+                            .convergence
+                            .l10_seed_interval
+                            .as_ref()
+                            .map(|i| i.half_width_pct)
+                    })
+                    .collect::<Option<Vec<f64>>>()
+                    .map(|w| w.into_iter().fold(0.0, f64::max)),
             }
         })
         .collect();
@@ -372,6 +393,7 @@ pub fn summarise(s: StudyInputs, reports: &[Report]) -> crate::Result<Study> {
         samples: reports.len(),
         base_samples: (s.method == Method::Sobol).then_some(s.points),
         seed: s.seed,
+        seeds_per_condition: s.seeds_per_condition,
         inputs: s.inputs.to_vec(),
         bearings,
         sensitivity,
