@@ -126,6 +126,20 @@ fn a_life_only_input_simulates_nothing_new() {
     // The route's one seed per condition: no seed interval to read against the spread.
     assert_eq!(a["seeds_per_condition"], 1);
     assert!(a["bearings"][0].get("max_seed_half_width_pct").is_none());
+    // A study written before `seeds_per_condition` was recorded is still checked.
+    let mut old = a.clone();
+    old.as_object_mut().unwrap().remove("seeds_per_condition");
+    write_file(dir, "a/uncertainty.json", &old.to_string());
+    let r = axlelife_in(
+        dir,
+        &[
+            "check",
+            "--rules",
+            "multiple-unit-guideline",
+            "a/uncertainty.json",
+        ],
+    );
+    assert!(r.code == 0 || r.code == 1, "{}\n{}", r.stdout, r.stderr);
     // `--seeds-per-condition 2`: each condition twice over (the first seed's from the cache),
     // and every bearing's widest seed interval over the samples.
     let b = study(dir, "b", &["--seeds-per-condition", "2"]);

@@ -43,8 +43,9 @@ pub struct Study {
     /// Seed of the design (the conditions keep their own irregularity seeds).
     pub seed: u64,
     /// Irregularity seeds per condition in every sample (`--seeds-per-condition`, default the
-    /// route's).
-    pub seeds_per_condition: u32,
+    /// route's). Absent in studies written before it was recorded (`check` still reads them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seeds_per_condition: Option<u32>,
     pub inputs: Vec<crate::config::uncertainty::UncertainInput>,
     pub bearings: Vec<BearingSpread>,
     pub sensitivity: Vec<Sensitivity>,
@@ -393,7 +394,7 @@ pub fn summarise(s: StudyInputs, reports: &[Report]) -> crate::Result<Study> {
         samples: reports.len(),
         base_samples: (s.method == Method::Sobol).then_some(s.points),
         seed: s.seed,
-        seeds_per_condition: s.seeds_per_condition,
+        seeds_per_condition: Some(s.seeds_per_condition),
         inputs: s.inputs.to_vec(),
         bearings,
         sensitivity,

@@ -21,22 +21,24 @@ fn headline(s: &Study, design_km: f64) -> String {
         .min_by(|a, b| a.l10_km.p5.total_cmp(&b.l10_km.p5));
     match worst {
         Some(b) => format!(
-            "{} samples ({} design over {} inputs, seed {}, {} irregularity seed{} per \
-             condition): the lowest 5th-percentile L10 is {} km ({}; 95 % bootstrap interval \
-             {}–{} km), median {} km; design life {} km.{}",
+            "{} samples ({} design over {} inputs, seed {}{}): the lowest 5th-percentile L10 \
+             is {} km ({}; 95 % bootstrap interval {}–{} km), median {} km; design life {} km.{}",
             s.samples,
             s.method,
             s.inputs.len(),
             s.seed,
-            s.seeds_per_condition,
-            if s.seeds_per_condition == 1 { "" } else { "s" },
+            match s.seeds_per_condition {
+                Some(1) => ", 1 irregularity seed per condition".to_string(),
+                Some(k) => format!(", {k} irregularity seeds per condition"),
+                None => String::new(),
+            },
             num(b.l10_km.p5),
             b.id,
             num(b.l10_p5_ci95_km[0]),
             num(b.l10_p5_ci95_km[1]),
             num(b.l10_km.p50),
             num(design_km),
-            seed_share(b)
+            seed_share(s, b)
         ),
         None => "no samples".into(),
     }
@@ -44,8 +46,9 @@ fn headline(s: &Study, design_km: f64) -> String {
 
 /// The irregularity sampling's share of the worst bearing's spread, where the samples have
 /// seed intervals.
-fn seed_share(b: &super::BearingSpread) -> String {
+fn seed_share(s: &Study, b: &super::BearingSpread) -> String {
     match b.max_seed_half_width_pct {
+        None if s.seeds_per_condition != Some(1) => String::new(),
         Some(w) => format!(
             " Its widest seed-to-seed interval over the samples is ±{w:.2} % of L10, against \
              a p5–p95 spread of {}–{} km.",
