@@ -404,7 +404,6 @@ impl RollerContactLaw {
         let mut run = [isa.splat(f64::from_bits(u64::MAX)); G];
         let mut failed = [isa.splat(0.0); G];
         let a = isa.splat(self.a);
-        let zero = isa.splat(0.0);
         let (one, nine, ten, ninety) = (
             isa.splat(1.0),
             isa.splat(9.0),
@@ -429,24 +428,10 @@ impl RollerContactLaw {
                 let inv_det = one / (ninety * u8 * w8 * (*w + a * *u));
                 let du = -(ten * w9 * g1 - nine * w8 * g2) * inv_det;
                 let dw = -(nine * u8 * g2 + ten_a * u9 * g1) * inv_det;
-                let (un, wn) = (*u + du, *w + dw);
-                let inside = un.gt(zero) & wn.gt(zero);
-                *failed = *failed | inside.and_not(*run);
-                *run = *run & inside;
-                *u = run.select(un, *u);
-                *w = run.select(wn, *w);
-                let done = du.abs().le(tol * *u) & dw.abs().le(tol * *w);
-                *run = done.and_not(*run);
+                newton_lane_step(isa, (u, w), (du, dw), run, failed, tol);
             }
         }
-        (
-            u.map(F64x4::to_array),
-            w.map(F64x4::to_array),
-            failed.map(|f| {
-                let f = f.bitmask();
-                std::array::from_fn(|l| f & (1 << l) == 0)
-            }),
-        )
+        newton_groups(u, w, failed)
     }
 
     /// Newton on `u⁹ + w⁹ = δ_n`, `w¹⁰ = a u¹⁰ − β` from `start`; None when an iterate leaves
@@ -655,12 +640,7 @@ impl RollerContactLaw {
         let (mut u, mut w) = (u0.map(v), w0.map(v));
         let mut run = [isa.splat(f64::from_bits(u64::MAX)); G];
         let mut failed = [isa.splat(0.0); G];
-        let (a, zero, one, ten) = (
-            isa.splat(self.a),
-            isa.splat(0.0),
-            isa.splat(1.0),
-            isa.splat(10.0),
-        );
+        let (a, one, ten) = (isa.splat(self.a), isa.splat(1.0), isa.splat(10.0));
         let ten_a = isa.splat(10.0 * self.a);
         let tol = isa.splat(1e-9);
         for _ in 0..40 {
@@ -678,28 +658,14 @@ impl RollerContactLaw {
                 let inv_det = one / (ten * (dau * w9 + a * daw * u9));
                 let du = -(ten * w9 * g1 - daw * g2) * inv_det;
                 let dw = -(dau * g2 + ten_a * u9 * g1) * inv_det;
-                let (un, wn) = (*u + du, *w + dw);
-                let inside = un.gt(zero) & wn.gt(zero);
-                *failed = *failed | inside.and_not(*run);
-                *run = *run & inside;
-                *u = run.select(un, *u);
-                *w = run.select(wn, *w);
-                let done = du.abs().le(tol * *u) & dw.abs().le(tol * *w);
-                *run = done.and_not(*run);
+                newton_lane_step(isa, (u, w), (du, dw), run, failed, tol);
             }
         }
         // Lanes still running did not converge: the scalar returns None for them.
         for g in 0..G {
             failed[g] = failed[g] | run[g];
         }
-        (
-            u.map(F64x4::to_array),
-            w.map(F64x4::to_array),
-            failed.map(|f| {
-                let f = f.bitmask();
-                std::array::from_fn(|l| f & (1 << l) == 0)
-            }),
-        )
+        newton_groups(u, w, failed)
     }
 
     /// Safeguarded Newton in u on h(u) = A(u) + A(w(u)) − δ_n, w(u) = (a u¹⁰ − β)^(1/10),
@@ -1298,6 +1264,46 @@ impl BearingModel {
             out.stiffness = kmat;
         }
     }
+}
+
+/// One Newton step of the lanes still running (`run`), as the scalar loop takes it: a lane
+/// whose step leaves u, w > 0 stops and is marked `failed`, the others move to (u + du, w + dw)
+/// and stop once both steps are below `tol` of the new u and w.
+#[inline(always)]
+fn newton_lane_step<I: Isa>(
+    isa: I,
+    (u, w): (&mut I::F64x4, &mut I::F64x4),
+    (du, dw): (I::F64x4, I::F64x4),
+    run: &mut I::F64x4,
+    failed: &mut I::F64x4,
+    tol: I::F64x4,
+) {
+    let zero = isa.splat(0.0);
+    let (un, wn) = (*u + du, *w + dw);
+    let inside = un.gt(zero) & wn.gt(zero);
+    *failed = *failed | inside.and_not(*run);
+    *run = *run & inside;
+    *u = run.select(un, *u);
+    *w = run.select(wn, *w);
+    let done = du.abs().le(tol * *u) & dw.abs().le(tol * *w);
+    *run = done.and_not(*run);
+}
+
+/// The lane Newtons' result: (u, w, did not fail) per group.
+#[inline(always)]
+fn newton_groups<V: F64x4, const G: usize>(
+    u: [V; G],
+    w: [V; G],
+    failed: [V; G],
+) -> NewtonGroups<G> {
+    (
+        u.map(F64x4::to_array),
+        w.map(F64x4::to_array),
+        failed.map(|f| {
+            let f = f.bitmask();
+            std::array::from_fn(|l| f & (1 << l) == 0)
+        }),
+    )
 }
 
 /// What pass 4 of [`BearingModel::evaluate_tilted`] needs of a row: cos α_e, the row's axial
