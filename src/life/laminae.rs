@@ -31,6 +31,9 @@ use super::raceway::{combine, RacewayRatings, WEIBULL_SLOPE};
 use crate::bearing::profile::{Laminae, ProfileLaw};
 use crate::bearing::{BearingGeometry, Raceway};
 use crate::config::{ProfileShape, RollerProfileSpec};
+#[cfg(target_arch = "x86_64")]
+use crate::cpu::Avx;
+use crate::cpu::{F64x4, Isa, Portable};
 use std::sync::Arc;
 
 /// What the lamina accumulation needs of a bearing, built once per bearing.
@@ -88,6 +91,28 @@ impl LaminaModel {
         a * 1e6
     }
 
+    /// [`Self::approach_um`] of four loads, lane by lane the scalar's operations in their order
+    /// (so each lane's bits are the scalar's; test
+    /// `four_lane_approach_equals_the_scalar_one_to_the_bit`). The scalar is one long chain of
+    /// dependent multiplies and three divisions per contact; four contacts side by side keep
+    /// the core busy.
+    #[inline(always)]
+    fn approach_um_lanes<I: Isa>(&self, isa: I, load: [f64; 4]) -> [f64; 4] {
+        let loaded = load.map(|q| q > 0.0);
+        let x = std::array::from_fn(|l| if loaded[l] { load[l] } else { self.k });
+        let u = tenth_root_lanes(isa, isa.load(x) / isa.splat(self.k));
+        let a = match &self.law {
+            Some(p) => p.approach_lanes(isa, u).0,
+            None => {
+                let u2 = u * u;
+                let u4 = u2 * u2;
+                u * (u4 * u4)
+            }
+        };
+        let d = (a * isa.splat(1e6)).to_array();
+        std::array::from_fn(|l| if loaded[l] { d[l] } else { 0.0 })
+    }
+
     /// Lamina loads (N) of a contact carrying `load` with raceway misalignment `slope` (rad)
     /// along it, into `out`.
     pub fn lamina_loads(&self, load: f64, slope: f64, out: &mut [f64]) {
@@ -130,43 +155,41 @@ impl LaminaModel {
         g.lamina_contact_stress(q_k, self.n(), raceway).p0
     }
 
-    /// Adds `weight` · d_k^(40/9) of a contact to `acc` (n entries), the inner ring's q^4, and
-    /// raises `peak` (n entries) to the laminae's approaches.
+    /// Adds `weight` · d_k^(40/9) of a contact at centre approach `d0` (µm) to `acc` (n
+    /// entries), the inner ring's q^4, and raises `peak` (n entries) to the laminae's
+    /// approaches.
     #[inline(always)]
-    fn add_inner(&self, load: f64, slope: f64, weight: f64, acc: &mut [f64], peak: &mut [f64]) {
-        self.add_contact(load, slope, weight, acc, peak, |d, w| {
+    fn add_inner(&self, d0: f64, slope: f64, weight: f64, acc: &mut [f64], peak: &mut [f64]) {
+        self.add_contact(d0, slope, weight, acc, peak, |d, w| {
             let r = ninth_root(d);
             let (d2, r2) = (d * d, r * r);
             w * (d2 * d2) * (r2 * r2)
         });
     }
 
-    /// Adds `weight` · d_k^5 of a contact to `acc` (n entries), the outer ring's q^4.5, and
-    /// raises `peak` (n entries) to the laminae's approaches.
+    /// Adds `weight` · d_k^5 of a contact at centre approach `d0` (µm) to `acc` (n entries),
+    /// the outer ring's q^4.5, and raises `peak` (n entries) to the laminae's approaches.
     #[inline(always)]
-    fn add_outer(&self, load: f64, slope: f64, weight: f64, acc: &mut [f64], peak: &mut [f64]) {
-        self.add_contact(load, slope, weight, acc, peak, |d, w| {
+    fn add_outer(&self, d0: f64, slope: f64, weight: f64, acc: &mut [f64], peak: &mut [f64]) {
+        self.add_contact(d0, slope, weight, acc, peak, |d, w| {
             let d2 = d * d;
             w * d2 * d2 * d
         });
     }
 
-    /// Adds `term(d_k, weight)` over the laminae of a contact carrying `load` with
-    /// misalignment `slope` to `acc`, and keeps in `peak` the largest approach d_k met.
+    /// Adds `term(d_k, weight)` over the laminae of a loaded contact at centre approach `d0`
+    /// (µm, [`Self::approach_um`] of its load) with misalignment `slope` to `acc`, and keeps in
+    /// `peak` the largest approach d_k met.
     #[inline(always)]
     fn add_contact(
         &self,
-        load: f64,
+        d0: f64,
         slope: f64,
         weight: f64,
         acc: &mut [f64],
         peak: &mut [f64],
         term: impl Fn(f64, f64) -> f64,
     ) {
-        if load.is_nan() || load <= 0.0 {
-            return;
-        }
-        let d0 = self.approach_um(load);
         let (a, b) = self.touching(d0, slope);
         let (hx, dp) = (&self.half_x_um[a..b], &self.drop_um[a..b]);
         let (acc, peak) = (&mut acc[a..b], &mut peak[a..b]);
@@ -230,14 +253,36 @@ pub fn tenth_root(x: f64) -> f64 {
     halley_root::<10>(x)
 }
 
+/// [`tenth_root`] of four x, lane by lane its operations in their order: the estimate per lane,
+/// the Halley steps on the lanes (v¹⁰ as `powi` forms it, v² v⁸).
+#[inline(always)]
+fn tenth_root_lanes<I: Isa>(isa: I, x: I::F64x4) -> I::F64x4 {
+    let mut v = isa.load(x.to_array().map(root_estimate::<10>));
+    let (lo, hi) = (isa.splat(9.0), isa.splat(11.0));
+    for _ in 0..3 {
+        let v2 = v * v;
+        let v4 = v2 * v2;
+        let vp = v2 * (v4 * v4);
+        v = v * ((lo * vp + hi * x) / (hi * vp + lo * x));
+    }
+    v
+}
+
+/// The exponent-field estimate of x^(1/P) (within 6 % for normal x > 0): the bits' offset
+/// from 1.0 divided by P.
+#[inline(always)]
+fn root_estimate<const P: i32>(x: f64) -> f64 {
+    const ONE: i64 = 0x3ff0_0000_0000_0000;
+    let bits = x.to_bits() as i64;
+    f64::from_bits(((bits - ONE) / P as i64 + ONE) as u64)
+}
+
 /// x^(1/P) for normal x > 0: an exponent-field estimate (within 6 %) refined by three Halley
 /// steps on v^P = x, v ← v ((P−1)v^P + (P+1)x)/((P+1)v^P + (P−1)x) (cubic convergence: 6 % →
 /// 2e-3 → 1e-7 → rounding). Branch-free, so loops over laminae vectorise.
 #[inline(always)]
 fn halley_root<const P: i32>(x: f64) -> f64 {
-    const ONE: i64 = 0x3ff0_0000_0000_0000;
-    let bits = x.to_bits() as i64;
-    let mut v = f64::from_bits(((bits - ONE) / P as i64 + ONE) as u64);
+    let mut v = root_estimate::<P>(x);
     let (lo, hi) = ((P - 1) as f64, (P + 1) as f64);
     for _ in 0..3 {
         let vp = v.powi(P);
@@ -272,6 +317,26 @@ pub struct RowSample<'a> {
     pub inner_slope: &'a [f64],
     pub outer: &'a [f64],
     pub outer_slope: &'a [f64],
+}
+
+/// `visit(j, d0)` for each contact j with a positive load in `loads`, in order, d0 its centre
+/// approach in µm, the approaches computed four contacts at a time.
+#[inline(always)]
+fn for_loaded_contacts<I: Isa>(
+    isa: I,
+    m: &LaminaModel,
+    loads: &[f64],
+    mut visit: impl FnMut(usize, f64),
+) {
+    for (c, chunk) in loads.chunks(4).enumerate() {
+        let four = std::array::from_fn(|l| chunk.get(l).copied().unwrap_or(0.0));
+        let d0 = m.approach_um_lanes(isa, four);
+        for (l, &q) in chunk.iter().enumerate() {
+            if q > 0.0 {
+                visit(4 * c + l, d0[l]);
+            }
+        }
+    }
 }
 
 /// Raceway-method result.
@@ -311,21 +376,25 @@ impl RacewayAccumulator {
     /// Non-positive loads are no contact. The lamina loops run 4-wide where the CPU has AVX
     /// (the same bits, [`crate::cpu`]).
     pub fn add(&mut self, m: &LaminaModel, revolutions: f64, rows: &[RowSample]) {
-        crate::cpu::avx_dispatch!(
-            self.add_avx(m, revolutions, rows),
-            self.add_impl(m, revolutions, rows)
-        )
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx) = Avx::detect() {
+            // SAFETY: the token proves that this CPU has AVX.
+            return unsafe { self.add_avx(avx, m, revolutions, rows) };
+        }
+        self.add_impl(Portable, m, revolutions, rows)
     }
 
     /// [`Self::add`] compiled with AVX enabled.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn add_avx(&mut self, m: &LaminaModel, revolutions: f64, rows: &[RowSample]) {
-        self.add_impl(m, revolutions, rows)
+    unsafe fn add_avx(&mut self, avx: Avx, m: &LaminaModel, revolutions: f64, rows: &[RowSample]) {
+        self.add_impl(avx, m, revolutions, rows)
     }
 
+    /// The contacts' centre approaches four at a time ([`LaminaModel::approach_um_lanes`]),
+    /// then each loaded contact's laminae; a contact without load (≤ 0 or NaN) adds nothing.
     #[inline(always)]
-    fn add_impl(&mut self, m: &LaminaModel, revolutions: f64, rows: &[RowSample]) {
+    fn add_impl<I: Isa>(&mut self, isa: I, m: &LaminaModel, revolutions: f64, rows: &[RowSample]) {
         debug_assert_eq!(m.n(), self.laminae);
         self.weight += revolutions;
         let (n, z) = (self.laminae, self.z);
@@ -336,14 +405,21 @@ impl RacewayAccumulator {
                 &mut self.inner[rn.clone()],
                 &mut self.peak_inner[rn.clone()],
             );
-            for (&q, &psi) in s.inner.iter().zip(s.inner_slope).take(z) {
-                m.add_inner(q, psi, w_inner, acc, peak);
-            }
+            for_loaded_contacts(isa, m, &s.inner[..z], |j, d0| {
+                m.add_inner(d0, s.inner_slope[j], w_inner, acc, peak);
+            });
             let peak = &mut self.peak_outer[rn];
-            for (p, (&q, &psi)) in s.outer.iter().zip(s.outer_slope).take(z).enumerate() {
+            let outer = &mut self.outer;
+            for_loaded_contacts(isa, m, &s.outer[..z], |p, d0| {
                 let at = (row * z + p) * n;
-                m.add_outer(q, psi, revolutions, &mut self.outer[at..at + n], peak);
-            }
+                m.add_outer(
+                    d0,
+                    s.outer_slope[p],
+                    revolutions,
+                    &mut outer[at..at + n],
+                    peak,
+                );
+            });
         }
     }
 
@@ -460,6 +536,57 @@ mod tests {
             assert!((tenth_root(x) / x.powf(0.1) - 1.0).abs() < 1e-14, "{x}");
         }
         assert!(ninth_root(0.0) < 1e-30);
+    }
+
+    /// [`LaminaModel::approach_um_lanes`] (portable lanes, and AVX lanes where the CPU has AVX)
+    /// against [`LaminaModel::approach_um`], to the bit, for the shipped crowned roller and a
+    /// straight one: loads from none (0, negative, NaN) through light (inside the crown's
+    /// table) to past the table, four at a time in every lane position.
+    #[test]
+    fn four_lane_approach_equals_the_scalar_one_to_the_bit() {
+        let crowned = LaminaModel::new(&geometry(RollerProfileSpec::default()));
+        assert!(crowned.law.is_some(), "the default roller is crowned");
+        let straight = LaminaModel::new(&geometry(RollerProfileSpec {
+            shape: ProfileShape::Straight,
+            ..Default::default()
+        }));
+        assert!(straight.law.is_none());
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut checked = 0;
+        for case in 0..20_000 {
+            let load: [f64; 4] = std::array::from_fn(|_| match case % 9 {
+                0 => 0.0,
+                1 => -100.0 * next(),
+                2 => f64::NAN,
+                // Past the crown's table (u beyond its range) up to 2e6 N.
+                3 => 2e6 * next(),
+                _ => 10f64.powf(-3.0 + 8.0 * next()),
+            });
+            let load = if case % 5 == 4 {
+                [load[0], 0.0, load[2], f64::NAN]
+            } else {
+                load
+            };
+            for m in [&crowned, &straight] {
+                let scalar = load.map(|q| m.approach_um(q).to_bits());
+                assert_eq!(
+                    m.approach_um_lanes(Portable, load).map(f64::to_bits),
+                    scalar
+                );
+                #[cfg(target_arch = "x86_64")]
+                if let Some(avx) = Avx::detect() {
+                    assert_eq!(m.approach_um_lanes(avx, load).map(f64::to_bits), scalar);
+                }
+                checked += 4;
+            }
+        }
+        assert_eq!(checked, 160_000);
     }
 
     #[test]
