@@ -11,7 +11,7 @@ pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// the same `Condition`** (physics, integrator, observers, defaults that are not part of the
 /// condition): the version alone would let a development build reuse entries computed by older
 /// physics under the same version number. What each revision changed is in `CHANGELOG.md`.
-pub const MODEL_REVISION: u32 = 13;
+pub const MODEL_REVISION: u32 = 14;
 
 /// Lower-case hex of bytes.
 pub fn hex(bytes: &[u8]) -> String {

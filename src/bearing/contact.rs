@@ -57,6 +57,18 @@ pub struct RollerLoad {
 /// (u, w, did not leave the domain) of G groups of four rollers ([`RollerContactLaw::newton_lanes`]).
 type NewtonGroups<const G: usize> = ([[f64; 4]; G], [[f64; 4]; G], [[bool; 4]; G]);
 
+/// A roller's contact-law state between evaluations, the next Newton start: the last solution
+/// (u, w) ((0, 0): none) and, for a crowned roller, the approach δ_n it solved and
+/// 1 / (u A'(u) + w A'(w)), the inverse of d/ds [A(s u) + A(s w)] at s = 1, by which the next
+/// start is scaled to the new approach (see [`RollerContactLaw::loads_warm`]). A
+/// straight roller's start is scaled from (u, w) alone and leaves the other two at 0.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WarmStart {
+    pub uw: [f64; 2],
+    delta: f64,
+    inv_rate: f64,
+}
+
 /// Per-roller contact law with the constants precomputed (no allocation, no trigonometry per call).
 #[derive(Debug, Clone)]
 pub struct RollerContactLaw {
@@ -131,25 +143,26 @@ impl RollerContactLaw {
     /// force. Two cube roots per loaded roller, no `powf`; 3–4 iterations.
     #[inline]
     pub fn loads(&self, delta: f64, f_rad: f64) -> RollerLoad {
-        self.loads_warm(delta, f_rad, &mut [0.0; 2])
+        self.loads_warm(delta, f_rad, &mut WarmStart::default())
     }
 
-    /// [`RollerContactLaw::loads`] started from `uw` = (u, w) of a nearby solution (e.g. the
-    /// same roller's previous time step) when both are positive, else from the body-force-free
-    /// solution; the solution's (u, w) is written back into `uw` ((0, 0) when the roller carries
-    /// no load between the rings). Newton stops once its step is below 10⁻⁹ of u and w: the
+    /// [`RollerContactLaw::loads`] started from `warm`, the state of a nearby solution (e.g. the
+    /// same roller's previous time step) when its (u, w) are both positive, else from the
+    /// body-force-free solution; the solution's state is written back into `warm` ((0, 0) when
+    /// the roller carries no load between the rings). Newton stops once its step is below 10⁻⁹ of u and w: the
     /// convergence is quadratic (the next step would be ~10⁻¹⁷ of u, below rounding), so the
     /// result is that of the fully converged iteration.
     #[inline]
-    pub fn loads_warm(&self, delta: f64, f_rad: f64, uw: &mut [f64; 2]) -> RollerLoad {
+    pub fn loads_warm(&self, delta: f64, f_rad: f64, warm: &mut WarmStart) -> RollerLoad {
         // Approach ≤ 0: the rings do not squeeze the roller (the threshold is ≥ 0).
         if delta <= 0.0 {
-            *uw = [0.0; 2];
+            *warm = WarmStart::default();
             return self.one_ring(f_rad);
         }
         if let Some(p) = &self.profile {
-            return self.loads_profiled(p, delta, f_rad, uw);
+            return self.loads_profiled(p, delta, f_rad, warm);
         }
+        let uw = &mut warm.uw;
         let beta = self.b * f_rad / self.k; // Q_i/K = a Q_e/K − β
                                             // The warm start when it is close (its approach within a factor 2 of δ_n); if Newton
                                             // leaves the domain from there, the cold start.
@@ -234,7 +247,8 @@ impl RollerContactLaw {
 
     /// The loads of up to four squeezed rollers, `idx` (≤ 4 indices into the per-roller
     /// slices), from their approach, body force, β = b F_rad/K and [`Self::newton_start`]:
-    /// into `out[j]` and `uw[j]`, the same numbers to the bit as [`RollerContactLaw::loads_warm`].
+    /// into `out[j]` and `warm[j]`, the same numbers to the bit as
+    /// [`RollerContactLaw::loads_warm`].
     ///
     /// Why four at once: the scalar Newton is one chain of dependent multiplies and a division
     /// per iteration (latency-bound); here the rollers' iterations run side by side in the
@@ -256,7 +270,7 @@ impl RollerContactLaw {
         start: &[[f64; 2]],
         warm_used: &[bool],
         out: &mut [RollerLoad],
-        uw: &mut [[f64; 2]],
+        warm: &mut [WarmStart],
     ) {
         debug_assert!(!idx.is_empty() && idx.len() <= Self::squeezed_batch::<I>());
         // Missing lanes repeat the first roller; their results are dropped.
@@ -272,8 +286,9 @@ impl RollerContactLaw {
             ok[4 * g..4 * g + 4].copy_from_slice(&og);
         };
         let p = self.profile.as_deref();
-        // The crowned rollers' stiffness at the lanes' solutions (for the lanes that solved).
-        let mut kq = [0.0; 8];
+        // The crowned rollers' stiffness and inverse scale rate at the lanes' solutions (for
+        // the lanes that solved).
+        let (mut kq, mut inv_rate) = ([0.0; 8], [0.0; 8]);
         if idx.len() <= 4 {
             let args = (
                 [four(delta, 0)],
@@ -308,19 +323,20 @@ impl RollerContactLaw {
         if let Some(p) = p {
             for g in 0..idx.len().div_ceil(4) {
                 let (ug, wg) = (&u[4 * g..4 * g + 4], &w[4 * g..4 * g + 4]);
-                let k = self.profiled_stiffness_lanes(
+                let (k, r) = self.profiled_stiffness_lanes(
                     isa,
                     p,
                     ug.try_into().expect("four"),
                     wg.try_into().expect("four"),
                 );
                 kq[4 * g..4 * g + 4].copy_from_slice(&k);
+                inv_rate[4 * g..4 * g + 4].copy_from_slice(&r);
             }
         }
         for (l, &j) in idx.iter().enumerate() {
             let (d, f) = (delta[j], f_rad[j]);
             let lanes = ok[l].then_some([u[l], w[l]]);
-            let stiffness = ok[l].then_some(kq[l]);
+            let stiffness = ok[l].then_some((kq[l], inv_rate[l]));
             out[j] = match p {
                 None => {
                     let solved = lanes.or_else(|| {
@@ -329,7 +345,7 @@ impl RollerContactLaw {
                             .flatten()
                     });
                     match solved {
-                        Some([u, w]) => self.finish(d, f, u, w, &mut uw[j]),
+                        Some([u, w]) => self.finish(d, f, u, w, &mut warm[j].uw),
                         None => self.loads_bracketed(d, f),
                     }
                 }
@@ -341,7 +357,7 @@ impl RollerContactLaw {
                             })
                             .flatten()
                     });
-                    self.finish_profiled(p, d, f, solved, stiffness, &mut uw[j])
+                    self.finish_profiled(p, d, f, solved, stiffness, &mut warm[j])
                 }
             };
         }
@@ -357,29 +373,31 @@ impl RollerContactLaw {
         isa: I,
         delta: &[f64; 8],
         f_rad: &[f64; 8],
-        uw: &mut [[f64; 2]],
+        warm: &mut [WarmStart],
         out: &mut [RollerLoad],
     ) {
-        let n = uw.len();
+        let n = warm.len();
         let mut beta = [0.0; 8];
         let mut start = [[0.0; 2]; 8];
         let mut warm_used = [false; 8];
         let mut idx = Vec::new();
         for l in 0..n {
             if delta[l] <= 0.0 {
-                uw[l] = [0.0; 2];
+                warm[l] = WarmStart::default();
                 out[l] = self.one_ring(f_rad[l]);
                 continue;
             }
             beta[l] = self.b * f_rad[l] / self.k;
             (start[l], warm_used[l]) = match self.profile.as_deref() {
-                Some(p) => self.newton_start_profiled(p, delta[l], &mut uw[l]),
-                None => self.newton_start(delta[l], &mut uw[l]),
+                Some(p) => self.newton_start_profiled(p, delta[l], &mut warm[l]),
+                None => self.newton_start(delta[l], &mut warm[l].uw),
             };
             idx.push(l);
         }
         for batch in idx.chunks(Self::squeezed_batch::<I>()) {
-            self.solve_squeezed(isa, batch, delta, f_rad, &beta, &start, &warm_used, out, uw);
+            self.solve_squeezed(
+                isa, batch, delta, f_rad, &beta, &start, &warm_used, out, warm,
+            );
         }
     }
 
@@ -479,41 +497,51 @@ impl RollerContactLaw {
 
     /// [`Self::loads_warm`] of a crowned roller (`p` its tabulated law) squeezed by `delta` > 0:
     /// Newton on A(u) + A(w) = δ_n, w¹⁰ = a u¹⁰ − β (Q_e = K u¹⁰, Q_i = K w¹⁰ as for the
-    /// straight roller, whose A is u⁹), from the previous solution in `uw` or from the
-    /// straight roller's solution scaled to the crown's approach; the bracketed solve where
-    /// Newton leaves the domain (near the one-ring threshold).
+    /// straight roller, whose A is u⁹), from the previous solution in `warm` scaled to the new
+    /// approach or from the straight roller's solution scaled to the crown's approach; the
+    /// bracketed solve where Newton leaves the domain (near the one-ring threshold).
     fn loads_profiled(
         &self,
         p: &ProfileLaw,
         delta: f64,
         f_rad: f64,
-        uw: &mut [f64; 2],
+        warm: &mut WarmStart,
     ) -> RollerLoad {
         let beta = self.b * f_rad / self.k;
-        let (start, warm) = self.newton_start_profiled(p, delta, uw);
+        let (start, was_warm) = self.newton_start_profiled(p, delta, warm);
         let solved = self.newton_profiled(p, delta, beta, start).or_else(|| {
-            if warm {
+            if was_warm {
                 self.newton_profiled(p, delta, beta, self.cold_start_profiled(p, delta))
             } else {
                 None
             }
         });
-        self.finish_profiled(p, delta, f_rad, solved, None, uw)
+        self.finish_profiled(p, delta, f_rad, solved, None, warm)
     }
 
-    /// The crowned roller's Newton start (`delta` > 0, or NaN): the previous solution in `uw`
-    /// as it is when both are positive, else [`Self::cold_start_profiled`]. Clears `uw` (the
-    /// solve writes it back on success); returns the start and whether it was warm.
+    /// The crowned roller's Newton start (`delta` > 0, or NaN): the previous solution in
+    /// `warm`, scaled to the new approach, when its approach is within a factor 2 of δ_n, else
+    /// [`Self::cold_start_profiled`]. Clears `warm` (the solve writes it back on success);
+    /// returns the start and whether it was warm.
+    ///
+    /// The scaling, as the straight roller's ([`Self::newton_start`]) but with the crown's law:
+    /// s (u, w) has the approach A(s u) + A(s w) ≈ δ_prev + (s − 1)(u A'(u) + w A'(w)), so
+    /// s = 1 + (δ_n − δ_prev) / (u A'(u) + w A'(w)) takes out the first-order part of the
+    /// start's error (exact up to the change of the body force and O(((δ_n − δ_prev)/δ_prev)²));
+    /// the rate was stored with the solution, so the start costs no table lookup. Newton then
+    /// takes about one iteration fewer (test `scaled_crowned_warm_start_saves_an_iteration`).
     #[inline]
     fn newton_start_profiled(
         &self,
         p: &ProfileLaw,
         delta: f64,
-        uw: &mut [f64; 2],
+        warm: &mut WarmStart,
     ) -> ([f64; 2], bool) {
-        let start = std::mem::take(uw);
-        if start[0] > 0.0 && start[1] > 0.0 {
-            (start, true)
+        let prev = std::mem::take(warm);
+        let [u, w] = prev.uw;
+        if u > 0.0 && w > 0.0 && prev.delta >= 0.5 * delta && prev.delta <= 2.0 * delta {
+            let scale = 1.0 + (delta - prev.delta) * prev.inv_rate;
+            ([u * scale, w * scale], true)
         } else {
             (self.cold_start_profiled(p, delta), false)
         }
@@ -527,9 +555,10 @@ impl RollerContactLaw {
         [u * scale, w * scale]
     }
 
-    /// The crowned roller's loads from Newton's (u, w) (`uw` written on success; it holds
-    /// (0, 0) on entry), or the bracketed solve where Newton failed or the cone load is not
-    /// positive.
+    /// The crowned roller's loads from Newton's (u, w) (`warm` written on success; it is the
+    /// default on entry), or the bracketed solve where Newton failed or the cone load is not
+    /// positive. `stiffness`: the stiffness and inverse scale rate at (u, w) when the lanes
+    /// computed them ([`Self::profiled_stiffness`]).
     #[inline]
     fn finish_profiled(
         &self,
@@ -537,8 +566,8 @@ impl RollerContactLaw {
         delta: f64,
         f_rad: f64,
         solved: Option<[f64; 2]>,
-        stiffness: Option<f64>,
-        uw: &mut [f64; 2],
+        stiffness: Option<(f64, f64)>,
+        warm: &mut WarmStart,
     ) -> RollerLoad {
         match solved {
             Some([u, w]) => {
@@ -547,11 +576,17 @@ impl RollerContactLaw {
                 if qi <= 0.0 {
                     return self.loads_bracketed_profiled(p, delta, f_rad);
                 }
-                *uw = [u, w];
+                let (stiffness, inv_rate) =
+                    stiffness.unwrap_or_else(|| self.profiled_stiffness(p, u, w));
+                *warm = WarmStart {
+                    uw: [u, w],
+                    delta,
+                    inv_rate,
+                };
                 RollerLoad {
                     outer: qe,
                     inner: qi,
-                    stiffness: stiffness.unwrap_or_else(|| self.profiled_stiffness(p, u, w)),
+                    stiffness,
                 }
             }
             None => self.loads_bracketed_profiled(p, delta, f_rad),
@@ -566,26 +601,37 @@ impl RollerContactLaw {
         p: &ProfileLaw,
         u: [f64; 4],
         w: [f64; 4],
-    ) -> [f64; 4] {
-        let ten_k = isa.splat(10.0 * self.k);
+    ) -> ([f64; 4], [f64; 4]) {
+        let (ten_k, one) = (isa.splat(10.0 * self.k), isa.splat(1.0));
         let (u, w) = (isa.load(u), isa.load(w));
         let (u2, w2) = (u * u, w * w);
         let (u4, w4) = (u2 * u2, w2 * w2);
-        let per_load_u = p.approach_lanes(isa, u).1 / (ten_k * (u4 * u4 * u));
-        let per_load_w = p.approach_lanes(isa, w).1 / (ten_k * (w4 * w4 * w));
-        (isa.splat(1.0) / (per_load_u + isa.splat(self.a) * per_load_w)).to_array()
+        let (dau, daw) = (p.approach_lanes(isa, u).1, p.approach_lanes(isa, w).1);
+        let per_load_u = dau / (ten_k * (u4 * u4 * u));
+        let per_load_w = daw / (ten_k * (w4 * w4 * w));
+        (
+            (one / (per_load_u + isa.splat(self.a) * per_load_w)).to_array(),
+            (one / (u * dau + w * daw)).to_array(),
+        )
     }
 
-    /// dQ_e/dδ_n of a crowned roller at (u, w): 1 / (dA/dQ_e + a dA/dQ_i).
-    fn profiled_stiffness(&self, p: &ProfileLaw, u: f64, w: f64) -> f64 {
-        let per_load = |x: f64| {
+    /// At (u, w) of a crowned roller: dQ_e/dδ_n = 1 / (dA/dQ_e + a dA/dQ_i) (0 where w = 0,
+    /// the bracketed solve's inner contact at its threshold), and the inverse scale rate
+    /// 1 / (u A'(u) + w A'(w)) of [`WarmStart`].
+    fn profiled_stiffness(&self, p: &ProfileLaw, u: f64, w: f64) -> (f64, f64) {
+        let slope_per_load = |x: f64| {
             if x > 0.0 {
-                p.approach(x).1 / (10.0 * self.k * x.powi(9))
+                let da = p.approach(x).1;
+                (da, da / (10.0 * self.k * x.powi(9)))
             } else {
-                f64::INFINITY
+                (0.0, f64::INFINITY)
             }
         };
-        1.0 / (per_load(u) + self.a * per_load(w))
+        let ((dau, per_load_u), (daw, per_load_w)) = (slope_per_load(u), slope_per_load(w));
+        (
+            1.0 / (per_load_u + self.a * per_load_w),
+            1.0 / (u * dau + w * daw),
+        )
     }
 
     /// Newton on the crowned roller's two equations from `start`; None when an iterate leaves
@@ -597,8 +643,20 @@ impl RollerContactLaw {
         beta: f64,
         start: [f64; 2],
     ) -> Option<[f64; 2]> {
+        self.newton_profiled_counted(p, delta, beta, start)
+            .map(|(uw, _)| uw)
+    }
+
+    /// [`Self::newton_profiled`] and the number of iterations it took.
+    fn newton_profiled_counted(
+        &self,
+        p: &ProfileLaw,
+        delta: f64,
+        beta: f64,
+        start: [f64; 2],
+    ) -> Option<([f64; 2], usize)> {
         let [mut u, mut w] = start;
-        for _ in 0..40 {
+        for iterations in 1..=40 {
             let ((au, dau), (aw, daw)) = (p.approach(u), p.approach(w));
             let (u9, w9) = (u.powi(9), w.powi(9));
             let g1 = au + aw - delta;
@@ -614,7 +672,7 @@ impl RollerContactLaw {
             u = un;
             w = wn;
             if du.abs() <= 1e-9 * u && dw.abs() <= 1e-9 * w {
-                return Some([u, w]);
+                return Some(([u, w], iterations));
             }
         }
         // No convergence in 40 steps (not seen): the bracketed solve decides.
@@ -719,7 +777,7 @@ impl RollerContactLaw {
         RollerLoad {
             outer: qe,
             inner: (self.a * qe - self.b * f_rad).max(0.0),
-            stiffness: self.profiled_stiffness(p, u, w),
+            stiffness: self.profiled_stiffness(p, u, w).0,
         }
     }
 
@@ -871,9 +929,10 @@ pub struct BearingEvaluation {
     pub moment_on_inner: [f64; 2],
     /// Tangent stiffness −∂F/∂d, N/m, symmetric (row-major 3×3), when requested.
     pub stiffness: [[f64; 3]; 3],
-    /// Per roller, the last solution (u, w) = (δ_o^(1/9), δ_i^(1/9)) of its contact law: the
-    /// next evaluation's Newton start ((0, 0): none).
-    warm: [Vec<[f64; 2]>; 2],
+    /// Per roller, the state of the last solution of its contact law, (u, w) =
+    /// (δ_o^(1/9), δ_i^(1/9)) with what scales it to a new approach: the next evaluation's
+    /// Newton start ((0, 0): none).
+    warm: [Vec<WarmStart>; 2],
     /// Per-roller intermediate values of one row (see [`BearingModel::evaluate_tilted`]).
     scratch: RowScratch,
 }
@@ -903,7 +962,7 @@ impl BearingEvaluation {
             force_on_inner: [0.0; 3],
             moment_on_inner: [0.0; 2],
             stiffness: [[0.0; 3]; 3],
-            warm: [vec![[0.0; 2]; z], vec![[0.0; 2]; z]],
+            warm: [vec![WarmStart::default(); z], vec![WarmStart::default(); z]],
             scratch: RowScratch {
                 cphi: vec![0.0; z],
                 sphi: vec![0.0; z],
@@ -1168,13 +1227,13 @@ impl BearingModel {
                 // As in `RollerContactLaw::loads_warm`: approach ≤ 0, the rings do not squeeze
                 // the roller.
                 if delta <= 0.0 {
-                    warm[j] = [0.0; 2];
+                    warm[j] = WarmStart::default();
                     rollers[j] = law.one_ring(f_rad);
                 } else {
                     beta_s[j] = law.b * f_rad / law.k;
                     (start_s[j], warm_used_s[j]) = match law.profile.as_deref() {
                         Some(p) => law.newton_start_profiled(p, delta, &mut warm[j]),
-                        None => law.newton_start(delta, &mut warm[j]),
+                        None => law.newton_start(delta, &mut warm[j].uw),
                     };
                     squeezed[n_squeezed] = j;
                     n_squeezed += 1;
@@ -1426,7 +1485,7 @@ mod tests {
             let n = 1 + case % 8;
             let mut delta = [0.0; 8];
             let mut f_rad = [0.0; 8];
-            let mut uw = vec![[0.0; 2]; n];
+            let mut uw = vec![WarmStart::default(); n];
             for l in 0..n {
                 delta[l] = match case % 7 {
                     0 => -1e-6 * next(),
@@ -1441,13 +1500,14 @@ mod tests {
                 // Warm starts: none, a nearby solution, or one far off.
                 let base = law.loads_warm(delta[l].abs().max(1e-8), f_rad[l], &mut uw[l]);
                 let _ = base;
+                let [u, w] = uw[l].uw;
                 match case % 3 {
-                    0 => uw[l] = [0.0; 2],
+                    0 => uw[l] = WarmStart::default(),
                     1 => {}
-                    _ => uw[l] = [uw[l][0] * (0.5 + next()), uw[l][1] * (0.5 + next())],
+                    _ => uw[l].uw = [u * (0.5 + next()), w * (0.5 + next())],
                 }
                 if case % 13 == 5 {
-                    uw[l] = [1e-3, 1e-9];
+                    uw[l].uw = [1e-3, 1e-9];
                 }
             }
             let mut scalar_uw = uw.clone();
@@ -1471,9 +1531,11 @@ mod tests {
                         bits(b),
                         "case {case} lane {l} (AVX {avx}): {a:?} vs {b:?}"
                     );
+                    let bits =
+                        |s: WarmStart| [s.uw[0], s.uw[1], s.delta, s.inv_rate].map(f64::to_bits);
                     assert_eq!(
-                        scalar_uw[l].map(f64::to_bits),
-                        uw[l].map(f64::to_bits),
+                        bits(scalar_uw[l]),
+                        bits(uw[l]),
                         "case {case} lane {l} (AVX {avx}): warm start"
                     );
                     checked += 1;
@@ -1483,52 +1545,101 @@ mod tests {
         assert_eq!(checked, 18000 * paths.len());
     }
 
+    /// Mean Newton iterations, from the previous solution as it is and from the scaled start,
+    /// over 2000 rollers solved at an approach drawn by `delta0` and a body force in
+    /// −120…280 N, then moved by a relative `rel` in approach and up to ±`df` N in body force;
+    /// asserts that both starts reach the same solution (to 1e-12 of u and w: both stop after
+    /// a step below 1e-9, leaving ~1e-17).
+    fn warm_start_iterations(
+        law: &RollerContactLaw,
+        next: &mut impl FnMut() -> f64,
+        rel: f64,
+        delta0: fn(&mut dyn FnMut() -> f64) -> f64,
+        df: f64,
+    ) -> (f64, f64) {
+        let solve = |delta: f64, beta: f64, start: [f64; 2]| match law.profile.as_deref() {
+            Some(p) => law.newton_profiled_counted(p, delta, beta, start),
+            None => law.newton_counted(delta, beta, start),
+        };
+        let (mut raw_iterations, mut scaled_iterations, mut cases) = (0, 0, 0);
+        for _ in 0..2000 {
+            let delta0 = delta0(next);
+            let f_rad0 = 400.0 * (next() - 0.3);
+            let mut warm = WarmStart::default();
+            law.loads_warm(delta0, f_rad0, &mut warm);
+            let delta = delta0 * (1.0 + rel * (2.0 * next() - 1.0));
+            let f_rad = f_rad0 + df * (2.0 * next() - 1.0);
+            let beta = law.b * f_rad / law.k;
+            let Some((raw, n_raw)) = solve(delta, beta, warm.uw) else {
+                continue;
+            };
+            let (start, was_warm) = match law.profile.as_deref() {
+                Some(p) => law.newton_start_profiled(p, delta, &mut warm),
+                None => law.newton_start(delta, &mut warm.uw),
+            };
+            assert!(was_warm);
+            let (scaled, n_scaled) = solve(delta, beta, start).unwrap();
+            for k in 0..2 {
+                assert!(
+                    (raw[k] - scaled[k]).abs() <= 1e-12 * raw[k],
+                    "{raw:?} {scaled:?}"
+                );
+            }
+            raw_iterations += n_raw;
+            scaled_iterations += n_scaled;
+            cases += 1;
+        }
+        assert!(cases > 1900);
+        let per_call = |n: usize| n as f64 / cases as f64;
+        let (raw, scaled) = (per_call(raw_iterations), per_call(scaled_iterations));
+        eprintln!("relative change {rel:e}: {raw:.2} → {scaled:.2} iterations ({cases} rollers)");
+        (raw, scaled)
+    }
+
     /// The warm start scaled to the new approach ([`RollerContactLaw::newton_start`]) against
     /// the previous solution as it is, for a roller whose approach changes by a step's worth
     /// (relative 1e-4 to 1e-2; at the automatic step the coupled model's rollers change by
-    /// ~1e-3 per step) and whose body force changes by 1 N: the same solution (to 1e-12 of u
-    /// and w: both stop after a step below 1e-9, leaving ~1e-17), and fewer iterations.
+    /// ~1e-3 per step) and whose body force changes by 1 N: the same solution, and fewer
+    /// iterations.
     #[test]
     fn scaled_warm_start_saves_an_iteration() {
         let law = law();
         let mut next = uniform(0x2545_f491_4f6c_dd1du64);
         for rel in [1e-4, 1e-3, 1e-2] {
-            let (mut raw_iterations, mut scaled_iterations, mut cases) = (0, 0, 0);
-            for _ in 0..2000 {
-                let delta0 = 1e-6 * (1.0 + 60.0 * next());
-                let f_rad0 = 400.0 * (next() - 0.3);
-                let mut uw = [0.0; 2];
-                law.loads_warm(delta0, f_rad0, &mut uw);
-                let delta = delta0 * (1.0 + rel * (2.0 * next() - 1.0));
-                let f_rad = f_rad0 + 2.0 * next() - 1.0;
-                let beta = law.b * f_rad / law.k;
-                let Some((raw, n_raw)) = law.newton_counted(delta, beta, uw) else {
-                    continue;
-                };
-                let (start, warm) = law.newton_start(delta, &mut uw);
-                assert!(warm);
-                let (scaled, n_scaled) = law.newton_counted(delta, beta, start).unwrap();
-                for k in 0..2 {
-                    assert!(
-                        (raw[k] - scaled[k]).abs() <= 1e-12 * raw[k],
-                        "{raw:?} {scaled:?}"
-                    );
-                }
-                raw_iterations += n_raw;
-                scaled_iterations += n_scaled;
-                cases += 1;
-            }
-            let (raw, scaled) = (
-                raw_iterations as f64 / cases as f64,
-                scaled_iterations as f64 / cases as f64,
-            );
-            eprintln!(
-                "relative change {rel:e}: {raw:.2} → {scaled:.2} iterations ({cases} rollers)"
-            );
-            assert!(cases > 1900);
+            let (raw, scaled) =
+                warm_start_iterations(&law, &mut next, rel, |n| 1e-6 * (1.0 + 60.0 * n()), 1.0);
             // Measured: 2.06 → 2.03 (1e-4), 2.88 → 2.03 (1e-3), 2.99 → 2.07 (1e-2): two
             // iterations is the floor (the first step is never below 1e-9).
             let saved = if rel >= 1e-3 { 0.7 } else { 0.0 };
+            assert!(
+                scaled <= raw - saved,
+                "relative change {rel:e}: {raw:.2} → {scaled:.2}"
+            );
+        }
+    }
+
+    /// [`scaled_warm_start_saves_an_iteration`] for the shipped bearing's crowned roller
+    /// ([`RollerContactLaw::newton_start_profiled`]): its start scaled by the stored rate
+    /// against the previous solution as it is, over approaches from light load (a few central
+    /// laminae touching) to heavy, with the body force changed by up to ±0.05 N (a step's
+    /// worth: the roller's weight, about 5 N, times the change of cos φ over a step, below
+    /// 4e-3): the same solution, and fewer iterations.
+    #[test]
+    fn scaled_crowned_warm_start_saves_an_iteration() {
+        let spec = config::load::<BearingSpec>("bearing", "tbu-130x240x160")
+            .unwrap()
+            .value;
+        let law = RollerContactLaw::new(&BearingGeometry::from_spec(&spec));
+        assert!(law.profile.is_some(), "the shipped roller is crowned");
+        let mut next = uniform(0x5851_f42d_4c95_7f2du64);
+        for rel in [1e-4, 1e-3, 1e-2] {
+            let light_to_heavy = |n: &mut dyn FnMut() -> f64| 1e-6 * (0.5 + 60.0 * n() * n());
+            let (raw, scaled) = warm_start_iterations(&law, &mut next, rel, light_to_heavy, 0.05);
+            // Measured: 2.12 → 2.06 (1e-4), 2.90 → 2.11 (1e-3), 3.03 → 2.43 (1e-2). The crown's
+            // law is not a power law, so the scaled start keeps a second-order error, which at
+            // 1e-2 sometimes needs a third iteration (the straight roller's scaling is exact
+            // without body force).
+            let saved = if rel >= 1e-3 { 0.5 } else { 0.0 };
             assert!(
                 scaled <= raw - saved,
                 "relative change {rel:e}: {raw:.2} → {scaled:.2}"
