@@ -54,8 +54,14 @@ def test_sigint_raises_keyboard_interrupt(tmp_path, small_route, py_report):
             sent.append(total)
             os.kill(os.getpid(), signal.SIGINT)
 
-    with pytest.raises(KeyboardInterrupt):
-        axlelife.run(small_route, cache_dir=cache, threads=1, progress=ctrl_c)
+    # Python's Ctrl-C handler, whatever this process inherited: a shell starts background jobs
+    # with SIGINT ignored, and Python then installs no handler, so the signal would be lost.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            axlelife.run(small_route, cache_dir=cache, threads=1, progress=ctrl_c)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     kept = cache_entries(cache)
     assert len(kept) < sent[0], "the run should have stopped before the last condition"
     again = axlelife.run(small_route, cache_dir=cache, progress=False)
