@@ -13,6 +13,7 @@ pub mod fatigue;
 pub mod fuzzing;
 pub mod input;
 pub mod life;
+pub mod memo;
 pub mod plan;
 pub mod provenance;
 pub mod render;

@@ -16,13 +16,16 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("provenance", &[]),
     ("cpu", &[]),
     ("signal", &[]),
+    ("memo", &[]),
     ("error", &["render"]),
     ("input", &["error"]),
     ("table", &["error", "input", "render"]),
     ("report_io", &["input"]),
     ("fatigue", &["error", "input", "render"]),
     ("config", &["error", "input", "render"]),
-    ("bearing", &["config", "cpu", "error"]),
+    // bearing → memo and route → memo: the crown's tabulated law and the rail samples are
+    // built once per process through the one bounded memo.
+    ("bearing", &["config", "cpu", "error", "memo"]),
     (
         "excitation",
         &["config", "error", "input", "provenance", "render", "table"],
@@ -52,6 +55,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "fatigue",
             "input",
             "life",
+            "memo",
             "provenance",
             "render",
             "report",

@@ -20,8 +20,9 @@
 use super::geometry::BearingGeometry;
 use crate::config::{ProfileShape, RollerProfileSpec};
 use crate::cpu::{F64x4, Isa};
-use std::collections::VecDeque;
-use std::sync::{Arc, Mutex};
+use crate::memo::Memo;
+use std::convert::Infallible;
+use std::sync::Arc;
 
 /// ISO/TS 16281's reference crown coefficient for tapered rollers, in P = k D_we ln(…).
 pub const ISO_REFERENCE_TAPERED: f64 = 0.00045;
@@ -358,23 +359,14 @@ impl ProfileLaw {
 
     /// [`Self::new`], shared: the law of the same laminae and stiffness built once per
     /// process (every condition of a route builds its bearing's law twice, for the dynamics
-    /// and for the life, about 6 ms each). Keyed by the exact inputs (`Debug` forms, f64 by
-    /// their bits), so a hit is the law [`Self::new`] would build; the last
-    /// [`SHARED_LAWS`] laws are kept.
+    /// and for the life, about 6 ms each), keyed by the exact inputs ([`crate::memo`]); the
+    /// last [`SHARED_LAWS`] laws are kept.
     pub fn shared(laminae: &Laminae, k: f64) -> Option<Arc<Self>> {
-        static LAWS: Mutex<VecDeque<(String, Option<Arc<ProfileLaw>>)>> =
-            Mutex::new(VecDeque::new());
+        static LAWS: Memo<Option<Arc<ProfileLaw>>> = Memo::new(SHARED_LAWS, |_| 1);
         let key = format!("{laminae:?} {}", k.to_bits());
-        let lock = || LAWS.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((_, law)) = lock().iter().find(|(k, _)| *k == key) {
-            return law.clone();
-        }
-        let law = Self::new(laminae, k).map(Arc::new);
-        let mut laws = lock();
-        if laws.len() >= SHARED_LAWS {
-            laws.pop_front();
-        }
-        laws.push_back((key, law.clone()));
+        let Ok(law) = LAWS.get_or_make(key, || {
+            Ok::<_, Infallible>(Self::new(laminae, k).map(Arc::new))
+        });
         law
     }
 

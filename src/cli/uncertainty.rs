@@ -140,12 +140,15 @@ pub struct Design {
 /// `--seeds-per-condition`, checked as the route's field is.
 fn check_seeds(seeds: Option<u32>) -> crate::Result<()> {
     match seeds {
-        Some(n) if !(1..=16).contains(&n) => Err(InputError::new(
-            "must be 1–16 (as the route's simulation.seeds_per_condition)",
-        )
-        .field("--seeds-per-condition")
-        .value(n)
-        .into()),
+        Some(n) if !crate::config::route::SEEDS_PER_CONDITION.contains(&n) => {
+            Err(InputError::new(format!(
+                "{} (as the route's simulation.seeds_per_condition)",
+                crate::config::route::seeds_per_condition_allowed()
+            ))
+            .field("--seeds-per-condition")
+            .value(n)
+            .into())
+        }
         _ => Ok(()),
     }
 }

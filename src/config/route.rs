@@ -330,6 +330,18 @@ fn default_settle() -> f64 {
 fn default_rate() -> f64 {
     4000.0
 }
+/// The allowed `simulation.seeds_per_condition` (also `--seeds-per-condition`).
+pub const SEEDS_PER_CONDITION: std::ops::RangeInclusive<u32> = 1..=16;
+
+/// What an error says of a seeds-per-condition value outside [`SEEDS_PER_CONDITION`].
+pub fn seeds_per_condition_allowed() -> String {
+    format!(
+        "must be {}–{}",
+        SEEDS_PER_CONDITION.start(),
+        SEEDS_PER_CONDITION.end()
+    )
+}
+
 /// Two: the fewest that give a seed-to-seed interval of the lives (docs/references.md §32).
 fn default_seeds() -> u32 {
     2
@@ -572,8 +584,12 @@ impl Validate for RouteSpec {
             v.range("window_s", s.window_s, 0.01, 60.0);
             v.range("settle_s", s.settle_s, 0.0, 10.0);
             v.range("output_rate_hz", s.output_rate_hz, 500.0, 1e5);
-            if !(1..=16).contains(&s.seeds_per_condition) {
-                v.fail("seeds_per_condition", s.seeds_per_condition, "must be 1–16");
+            if !SEEDS_PER_CONDITION.contains(&s.seeds_per_condition) {
+                v.fail(
+                    "seeds_per_condition",
+                    s.seeds_per_condition,
+                    seeds_per_condition_allowed(),
+                );
             }
             v.optional("time_step_s", s.time_step_s, |v, f, x| {
                 v.range(f, x, 1e-7, 1e-3)

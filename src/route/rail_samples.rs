@@ -6,59 +6,29 @@
 //! joint and curve-hand variants run on the same track sample (the reference route: 216
 //! conditions on 12 roughness samples), and so do the samples of a study whose inputs leave
 //! the track alone. The roughness is the expensive one (2000 m at 2.5 mm, a 2¹⁹-point FFT).
-//! Each entry is keyed by the exact inputs (`Debug` forms, f64 by their bits), so a hit returns
-//! the very sample a fresh synthesis would: results do not depend on what the memo held.
-//! Bounded by [`BUDGET_BYTES`]; the oldest entries go first. [`rail_order`] orders a batch of
-//! conditions so that those sharing a sample run one after the other.
+//! Each entry is keyed by the exact inputs ([`crate::memo`]), so a hit returns the very sample a
+//! fresh synthesis would. Bounded by [`BUDGET_BYTES`]; the oldest entries go first.
+//! [`rail_order`] orders a batch of conditions so that those sharing a sample run one after the
+//! other.
 
 use super::condition::Condition;
 use crate::error::Error;
 use crate::excitation::profile::RailIrregularity;
-use std::collections::VecDeque;
-use std::sync::{Arc, Mutex};
+use crate::memo::Memo;
+use std::sync::Arc;
 
 /// Most bytes of samples held: five roughness samples of the reference route (25 MB each), more
 /// than the two threads' current groups need in the execution order of [`rail_order`].
 pub const BUDGET_BYTES: usize = 128 << 20;
 
-struct Memo {
-    entries: VecDeque<(String, Arc<RailIrregularity>)>,
-    bytes: usize,
-}
+static MEMO: Memo<Arc<RailIrregularity>> = Memo::new(BUDGET_BYTES, |s| s.bytes());
 
-static MEMO: Mutex<Memo> = Mutex::new(Memo {
-    entries: VecDeque::new(),
-    bytes: 0,
-});
-
-/// The sample for `key` from the memo, or made by `make` and kept. Two threads missing the same
-/// key at once both make it (the same sample); the memo keeps one.
+/// The sample for `key` from the memo, or made by `make` and kept (see [`crate::memo`]).
 pub fn shared(
     key: String,
     make: impl FnOnce() -> Result<RailIrregularity, Error>,
 ) -> Result<Arc<RailIrregularity>, Error> {
-    if let Some(hit) = lock().entries.iter().find(|(k, _)| *k == key) {
-        return Ok(hit.1.clone());
-    }
-    let sample = Arc::new(make()?);
-    let size = sample.bytes();
-    let mut m = lock();
-    if size <= BUDGET_BYTES && !m.entries.iter().any(|(k, _)| *k == key) {
-        while m.bytes + size > BUDGET_BYTES {
-            let Some((_, old)) = m.entries.pop_front() else {
-                break;
-            };
-            m.bytes -= old.bytes();
-        }
-        m.bytes += size;
-        m.entries.push_back((key, sample.clone()));
-    }
-    Ok(sample)
-}
-
-fn lock() -> std::sync::MutexGuard<'static, Memo> {
-    // A panic while holding the lock leaves a consistent memo (entries are pushed whole).
-    MEMO.lock().unwrap_or_else(|e| e.into_inner())
+    MEMO.get_or_make(key, || make().map(Arc::new))
 }
 
 /// Indices of `conditions` ordered so that conditions on the same track sample (the same
@@ -119,6 +89,6 @@ mod tests {
         get("huge", huge);
         get("huge", huge);
         assert_eq!(made.load(std::sync::atomic::Ordering::Relaxed), 4);
-        assert!(lock().bytes <= BUDGET_BYTES);
+        assert!(MEMO.held_cost() <= BUDGET_BYTES);
     }
 }
